@@ -143,3 +143,19 @@ def test_export_errors_are_one_clear_line(run, capsys):
     assert main(["export", str(run["run"].run_id), "--iteration", "7", *args]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "has no iteration 7; iterations: 0, 1" in err[0]
+
+
+def test_cpacs_carries_the_sized_structure_of_the_final_sizing(run, tmp_path, capsys):
+    """The export writes the sizing result of the exported iteration (state index + 1)
+    as skin cells: the box-beam model of the exported file reads those skins back."""
+    from loadsfw.plugins.cpacs.reader import CpacsReader
+    from test_handoff_cpacs import assert_skins_read_back
+    out = tmp_path / "d150_sized.xml"
+    data = _export(run, "cpacs", out, capsys)
+    assert "the sized structure" in data["summary"]
+    src, index = run["src"], run["index"]
+    final = src.sizing(index + 1)
+    assert final is not None
+    first = src.sizing(0)
+    assert np.max(np.abs(np.asarray(final.values) / np.asarray(first.values) - 1)) > 1e-3
+    assert_skins_read_back(CpacsReader().read(out), final, src.inputs.stages.structure.options)

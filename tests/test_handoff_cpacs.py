@@ -79,3 +79,27 @@ def test_d150_run_writes_its_critical_loads_back_to_cpacs(tmp_path):
     assert back.design_masses.mtom == pytest.approx(73500)
     wing_mass = [m for m in back.mass_items if "mWingsStructure" in (m.path or "")]
     assert wing_mass and wing_mass[0].mass == pytest.approx(summary.masses["wing"])
+    # ... and the sized structure of the final sizing state (here the initial bending
+    # sizing, state 0; tests/test_handoff_structure.py for the details): the skins read
+    # back from the cells by the box-beam model equal the stored state
+    store = Store.open(tmp_path / "out", create=False)
+    try:
+        state = store.sizing(summary.run_id, 0)
+    finally:
+        store.close()
+    assert_skins_read_back(back, state)
+
+
+def assert_skins_read_back(aircraft, state, structure_options=None):
+    """The box-beam model of ``aircraft`` (thicknesses from the file) has the skin
+    thicknesses of the stored sizing ``state`` (1e-12 relative)."""
+    import dataclasses
+    from loadsfw.plugins.beam.model import BoxBeamModel
+    opts = dataclasses.replace(structure_options or BoxBeamModel.Options(),
+                               initial_sizing="cpacs")
+    read = BoxBeamModel(opts).initial_sizing(aircraft)
+    v = dict(zip(state.names, state.values))
+    skins = [i for i, n in enumerate(read.names) if "_skin/" in n]
+    assert len(skins) > 50
+    np.testing.assert_allclose(np.asarray(read.values)[skins],
+                               [v[read.names[i]] for i in skins], rtol=1e-12, atol=0)

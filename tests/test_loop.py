@@ -178,6 +178,30 @@ def test_rigid_estimate_needs_balanced_cases(tmp_path):
     assert "rigid-estimate needs balanced (trim) cases" in summary.message
 
 
+@pytest.mark.slow
+def test_default_retention_keeps_the_last_iteration_whole(ci):
+    """``output.retain: final`` (the default): the iterations before the last keep the
+    arrays of their critical cases only, the last one every case's (docs/loop.md)."""
+    import h5py
+
+    from loadsfw.pipeline import retention
+    run = ci["summary"]["run_id"]
+    store = _store(ci)
+    try:
+        its = [i.index for i in store.iterations(run)]
+        rows = retention.rows(store, run)
+        assert sorted(rows) == its[:-1]
+        for index, row in rows.items():
+            assert row.state == "dropped" and row.policy == "final" and row.cases
+            assert not set(row.cases) & {c.case for c in store.critical_cases(run, index)}
+        for r in store.results(run, its[-1]):
+            if r.h5_file is not None:
+                with h5py.File(store.arrays.path(r.h5_file), "r") as f:
+                    assert f"{r.h5_path}/P_a" in f
+    finally:
+        store.close()
+
+
 # --------------------------------------------------------------------------- AIC cache
 def _plate():
     """A flat rectangular full-span wing, 2 chordwise × 4 spanwise panels."""
@@ -215,3 +239,61 @@ def test_aic_cache_returns_the_model_tables_and_computes_each_once(tmp_path):
         cached.key(grid, 0.5, [0.0, 0.3])
     # the wrapper is the model for everything else
     assert cached.options is model.options and cached.name == model.name
+
+
+def test_aic_cache_size_limit_evicts_stale_tables_first_and_stays_exact(tmp_path):
+    """``loop.aic_cache_max_gb``: tables not used since the run started go first, least
+    recently used first; the run's own tables are kept, a table that does not fit is
+    returned (bit-identical) without being stored; a hit gives the stored bytes."""
+    import os
+    import time
+
+    from loadsfw.pipeline.aiccache import CachedAeroModel
+    from loadsfw.registry import Registry
+    model = Registry.load().get("aero", "vlm-dlm")()
+    grid = _plate()
+    ks = [0.0, 0.3]
+    one = model.aic(grid, 0.5, ks)
+    size = one.nbytes + 128                      # an .npy table: the array and its header
+    root = tmp_path / "aic"
+    old = CachedAeroModel(model, root)           # an earlier run: three tables, no limit
+    for mach in (0.3, 0.4, 0.5):
+        old.aic(grid, mach, ks)
+    stamps = {0.3: 1000.0, 0.4: 3000.0, 0.5: 2000.0}      # last uses, 0.3 the oldest
+    for mach, t in stamps.items():
+        p = root / f"{old.key(grid, mach, ks)}.npy"
+        os.utime(p, (t, t))
+    assert old.n_tables() == 3 and old.size() == 3 * size
+    run = CachedAeroModel(model, root, max_bytes=3.5 * size, since=time.time())
+    # a hit: the stored table, bit for bit, and its use recorded (not evicted next)
+    hit = run.aic(grid, 0.5, ks)
+    assert hit.tobytes() == one.tobytes()
+    # a new table: the least recently used stale one (Mach 0.3) makes room
+    q6 = run.aic(grid, 0.6, ks)
+    names = {p.name for p in root.glob("*.npy")}
+    assert f"{run.key(grid, 0.3, ks)}.npy" not in names
+    assert {f"{run.key(grid, m, ks)}.npy" for m in (0.4, 0.5, 0.6)} == names
+    assert q6.tobytes() == model.aic(grid, 0.6, ks).tobytes()
+    # next: Mach 0.4 is the only stale table left
+    run.aic(grid, 0.7, ks)
+    assert f"{run.key(grid, 0.4, ks)}.npy" not in {p.name for p in root.glob("*.npy")}
+    assert run.n_tables() == 3 and run.size() <= 3.5 * size
+    # only the run's own tables are left: a new one is computed, returned, not stored
+    q8 = run.aic(grid, 0.8, ks)
+    assert q8.tobytes() == model.aic(grid, 0.8, ks).tobytes()
+    assert run.n_tables() == 3 and not (root / f"{run.key(grid, 0.8, ks)}.npy").exists()
+    for mach in (0.5, 0.6, 0.7):                 # the kept tables still hit, exactly
+        assert run.aic(grid, mach, ks).tobytes() == model.aic(grid, mach, ks).tobytes()
+    # the workers get the limit and the run's start with the model
+    import pickle
+    clone = pickle.loads(pickle.dumps(run))
+    assert clone._max == run._max and clone._since == run._since
+
+
+def test_aic_cache_limit_must_be_positive(tmp_path):
+    text = ci_config(tmp_path).read_text()
+    text = text.replace("loop:", "loop:\n  aic_cache_max_gb: 0", 1)
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match="loop.aic_cache_max_gb: expected a value > 0"):
+        configmod.load(path)

@@ -135,3 +135,105 @@ def test_d150_sizing_state_mismatch_is_an_input_error(d150, d150_built):
                       sizing.units[:-1])
     with pytest.raises(InputError, match="does not match the shell-wingbox model"):
         model.build(d150, bad)
+
+
+# ---------------------------------------------------------------------------- retained set
+def _box_retained(retained, rib_t):
+    import scipy.sparse as sp
+    from loadsfw.plugins.shell_wingbox.mesh import wing_mesh
+    from loadsfw.plugins.shell_wingbox.superelement import GroupMaterials, build_side
+    from shell_box_support import rect_surface
+    ts, tw, area = 0.012, 0.008, 1e-6
+    surf = rect_surface(ts=ts, tw=tw, K=41, area=area, pitch=0.25)
+    m = wing_mesh(surf, span_elements=1, web_elements=2)
+    tq = np.where(m.quad_group < 2, ts, np.where(m.quad_group == 2, tw, rib_t))
+    se = build_side(m, surf.nodes, tq, np.full(len(m.beams), area),
+                    GroupMaterials.from_box(surf.boxes[0].materials), keep_full=True,
+                    retained=retained)
+    f_full = modal(se.K_nn, se.M_nn, n_modes=10, spc=se.a_n[:6]).frequencies
+    f_red = modal(sp.csr_array(se.K_red), sp.csr_array(se.M_red), n_modes=10,
+                  spc=np.arange(6)).frequencies
+    return se, f_full, f_red
+
+
+@pytest.mark.slow
+def test_retained_rib_nodes_bring_the_thin_rib_box_frequencies_within_two_percent():
+    # the 40-bay box of tests/test_guyan.py with 3 mm ribs: mode 7 of the full model
+    # (115.4 Hz) is the out-of-plane plate mode of the outboard ribs; the LRA a-set gives
+    # +3.40 %, adding the spar-cap corners +3.16 % (the corners do not move in it); the
+    # rib-web nodes inside each section (lra+ribs, 966 DoF) give ≤ 0.02 % for all ten
+    for retained, worst in (("lra+caps", 0.02), ("lra+ribs", None)):
+        se, f_full, f_red = _box_retained(retained, 0.003)
+        assert np.all(f_red >= f_full * (1 - 1e-9))          # Guyan: an upper bound
+        err = np.max(f_red / f_full - 1)
+        if worst is None:
+            assert err < 0.02 and se.K_red.shape[0] == 966
+        else:
+            assert err > worst                  # what the corners alone cannot represent
+            assert se.n_retained == 40 * 4      # 4 corners per rib, root clamped
+
+
+@pytest.fixture(scope="module")
+def d150_retained(d150):
+    # caps retained (the spiders then use the section perimeter): compare with the LRA-only
+    # model on the same perimeter spiders
+    from loadsfw.plugins.shell_wingbox.model import ShellWingboxModel
+    out = {}
+    for retained, points in (("lra", "perimeter"), ("lra+caps", "corners")):
+        model = ShellWingboxModel(ShellWingboxModel.Options(retained=retained,
+                                                            spider_points=points))
+        out[retained] = (model, model.build(d150, model.initial_sizing(d150)))
+    return out
+
+
+@pytest.mark.slow
+def test_d150_retained_caps_are_lra_children_of_their_stations(d150, d150_retained):
+    # the extra a-set nodes are appended (every existing LRA index kept), children of
+    # their station node, component wing_retained: the wing's automatic stations are
+    # unchanged; the Guyan statics at the LRA do not depend on the a-set (6e-9 measured)
+    from loadsfw.plugins.recovery.stations import tree_stations
+    (_, f0), (model, f1) = d150_retained["lra"], d150_retained["lra+caps"]
+    n0 = f0.lra.n_nodes
+    assert np.array_equal(f1.lra.node_ids[:n0], f0.lra.node_ids)
+    assert np.array_equal(f1.lra.parent[:n0], f0.lra.parent)
+    se = model.superelements[("wing", "r")]
+    K = len(se.mesh.spiders)
+    assert f1.lra.n_nodes == n0 + 2 * 4 * (K - 1)               # 4 corners, both sides
+    extra = np.arange(n0, f1.lra.n_nodes)
+    assert set(f1.lra.component[i] for i in extra) == {"wing_retained"}
+    par = f1.lra.parent[extra]
+    assert all(f1.lra.component[p] == "wing" for p in par)
+    d = np.linalg.norm(f1.lra.xyz[extra] - f1.lra.xyz[par], axis=1)
+    assert d.max() < 3.0                                         # within the rib section
+    assert ([s.name for s in tree_stations(f1.lra, ("wing",))]
+            == [s.name for s in tree_stations(f0.lra, ("wing",))])
+    assert f1.structural_mass == pytest.approx(f0.structural_mass, rel=1e-12)
+    md = modal(f1.K_aa, f1.M_aa, n_modes=8, check_rigid=(f1.lra.xyz, 6))
+    assert md.n_rigid == 6
+    root = int(np.nonzero(f0.lra.parent < 0)[0][0])
+    P0 = np.random.default_rng(0).standard_normal(f0.n_a) * 1e3
+    P1 = np.zeros(f1.n_a)
+    P1[:f0.n_a] = P0
+    u0 = static(f0.K_aa, P0, spc=6 * root + np.arange(6))
+    u1 = static(f1.K_aa, P1, spc=6 * root + np.arange(6))
+    assert np.abs(u1[:f0.n_a] - u0).max() < 1e-7 * np.abs(u0).max()
+
+
+@pytest.mark.slow
+def test_d150_retained_caps_wing_stresses_equal_the_lra_model(d150, d150_retained):
+    # vertical loads on the wing station nodes, fuselage root clamped: the back-substituted
+    # element stresses do not depend on the a-set (Guyan statics are exact; 1e-7 of the
+    # peak), and both sides are mirror images
+    res = {}
+    for key, (model, fe) in d150_retained.items():
+        wing = np.array([c == "wing" for c in fe.lra.component])
+        P = np.zeros(fe.n_a)
+        P[6 * np.nonzero(wing)[0] + 2] = 1e4
+        root = int(np.nonzero(fe.lra.parent < 0)[0][0])
+        u = static(fe.K_aa, P, spc=6 * root + np.arange(6))
+        res[key] = [model.wing_stresses(d150, fe, u, side=s)["quad_von_mises"]
+                    for s in ("r", "l")]
+    for a, b in zip(res["lra"], res["lra+caps"]):
+        assert np.allclose(a, b, rtol=0, atol=1e-7 * a.max())
+    assert np.allclose(res["lra+caps"][0], res["lra+caps"][1], rtol=1e-5,
+                       atol=1e-6 * res["lra+caps"][0].max())

@@ -17,7 +17,7 @@ import pytest
 import scipy.sparse as sp
 
 from loadsfw.contracts import SizingInput
-from loadsfw.errors import InputError, MissingCapability
+from loadsfw.errors import InputError
 
 cpacs_reader = pytest.importorskip("loadsfw.plugins.cpacs.reader")
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "d150_quick.yaml"
@@ -132,18 +132,24 @@ def test_box_beam_stiffness_forms_match_finite_differences_of_K(d150):
     x = np.asarray(st.sizing.values, float)
     rng = np.random.default_rng(1)
     U, V = rng.standard_normal((st.fe.n_a, 2)), rng.standard_normal((st.fe.n_a, 2))
-    D = m.stiffness_forms(x, U, V)
-    names = list(st.sizing.names)
-    for n in ("wing/upper_skin/b0/s10", "wing/spar1/web/s05", "wing/lower_stringers/b0/s03",
-              "wing/spar0/upper_cap/s04", "fuselage/shell/s08"):
+    check_forms(m.stiffness_forms, lambda z: m.fe(z).K_aa, x, U, V, list(st.sizing.names),
+                ("wing/upper_skin/b0/s10", "wing/spar1/web/s05", "wing/lower_stringers/b0/s03",
+                 "wing/spar0/upper_cap/s04", "fuselage/shell/s08"), rtol=1e-6, atol=1e-9)
+
+
+def check_forms(forms, matrix, x, U, V, names, variables, rtol, atol):
+    """``forms(x, U, V)[j]`` = ∂(U_iᵀ A(x) V_i)/∂x_j against central differences of the
+    matrix ``A = matrix(x)`` (step 1e-5 relative) for the named variables."""
+    D = forms(x, U, V)
+    for n in variables:
         j = names.index(n)
         h = 1e-5 * x[j]
         xp, xm = x.copy(), x.copy()
         xp[j] += h
         xm[j] -= h
-        dK = (sp.csr_array(m.fe(xp).K_aa) - sp.csr_array(m.fe(xm).K_aa)) / (2 * h)
-        fd = np.einsum("ij,ij->j", U, dK @ V)
-        assert np.allclose(D[j], fd, rtol=1e-6, atol=1e-9 * np.abs(fd).max()), (n, D[j], fd)
+        dA = (sp.csr_array(matrix(xp)) - sp.csr_array(matrix(xm))) / (2 * h)
+        fd = np.einsum("ij,ij->j", U, dA @ V)
+        assert np.allclose(D[j], fd, rtol=rtol, atol=atol * np.abs(fd).max()), (n, D[j], fd)
 
 
 @pytest.mark.slow
@@ -196,7 +202,7 @@ def test_effectiveness_constraint_is_active_in_a_small_optimisation(d150):
     ({"divergence": {"margin": -1}}, InputError, "positive"),
     ({"divergence": {"points": [{"mach": 1.1}]}}, InputError, "subsonic"),
     ({"reversal": {}}, InputError, "unknown aeroelastic constraint"),
-    ({"flutter": {"margin": 1.15}}, MissingCapability, "not implemented"),
+    ({"flutter": {"margin": 1.15, "n_modes": -1}}, InputError, "n_modes"),
     ([1, 2], InputError, "expected a mapping"),
 ])
 def test_bad_aeroelastic_options_give_one_clear_error(opts, err, text):

@@ -47,16 +47,24 @@ def synthetic_critical_loads(ac, fe):
     return stations, cut
 
 
-@pytest.fixture(scope="module")
-def sized():
+def d150_task(model) -> SizingInput:
+    """The sizing input of the D150 with A320 design masses, ``model`` at its initial
+    sizing, under the synthetic critical loads (also used by the fuselage and shell-wingbox
+    sizing tests)."""
     from loadsfw.contracts.aircraft import DesignMasses
     ac = cpacs_reader.CpacsReader().read(D150).with_design_masses(
         DesignMasses(MTOM, 61000.0, 64500.0, 42600.0))
-    model = BoxBeamModel()
     s = model.initial_sizing(ac)
     fe = model.build(ac, s)
     stations, cut = synthetic_critical_loads(ac, fe)
-    task = SizingInput(ac, model, fe, s, tuple(stations), cut, 0)
+    return SizingInput(ac, model, fe, s, tuple(stations), cut, 0)
+
+
+@pytest.fixture(scope="module")
+def sized():
+    model = BoxBeamModel()
+    task = d150_task(model)
+    ac, s = task.aircraft, task.sizing
     t0 = time.perf_counter()
     res = FullyStressedSizer(FullyStressedSizer.Options(inner_iterations=10)).size(task)
     wall = time.perf_counter() - t0

@@ -16,7 +16,7 @@ Layout (every key is documented in ``docs/config.md``)::
     sizing: fully-stressed
     loop: {max_iterations: 10, abs_tol: 1.0, rel_tol: 0.001}
     executor: {method: local, options: {workers: 2}}
-    output: {dir: out, store: null}
+    output: {dir: out, store: null, retain: final}
 
 Method options are validated by the chosen plugin's ``Options`` dataclass. A method that
 is planned but not implemented yet is recorded in :attr:`RunConfig.missing`; ``loadsfw
@@ -97,6 +97,12 @@ class LoopConfig:
     aic_cache: bool = dataclasses.field(default=True, metadata={
         "doc": "keep the AICs (structure-independent) in OUTPUT/cache/aic between "
                "iterations, workers and runs"})
+    aic_cache_max_gb: float | None = dataclasses.field(default=None, metadata={
+        "gt": 0,
+        "doc": "size limit of OUTPUT/cache/aic in GB (1e9 bytes; null: no limit): tables "
+               "not used since the run started are evicted least recently used first; "
+               "when only the run's own tables are left, a new table is computed without "
+               "being stored (docs/loop.md)"})
 
 
 @dataclasses.dataclass(frozen=True)
@@ -105,6 +111,12 @@ class OutputConfig:
 
     dir: Path = Path("loadsfw-out")
     store: str | None = None
+    retain: Literal["all", "final", "critical"] = dataclasses.field(default="final", metadata={
+        "doc": "the HDF5 arrays (P_a, time histories) kept of each case once its iteration "
+               "is finished: 'all' of every iteration; 'final' (default) every case of the "
+               "run's last iteration and the critical cases of earlier ones; 'critical' the "
+               "critical cases of every iteration. SQL rows, cut loads and envelopes always "
+               "stay (docs/loop.md)"})
 
 
 @dataclasses.dataclass(frozen=True)

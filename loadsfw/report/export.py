@@ -2,10 +2,11 @@
 other tools read, from the store (and, for the CPACS copy and the sized model, from the
 hashed input files, see :mod:`.source`).
 
-* ``cpacs``: a copy of the input CPACS with the structural masses and the critical cases
+* ``cpacs``: a copy of the input CPACS with the structural masses, the critical cases
   as CPACS 3.5 ``flightLoadCases`` (nodal loads on the LRA nodes and cut loads at the
-  monitoring stations of the main wing; limit loads, safety factor 1.5) — the aircraft
-  reader's own hand-off writer, fed from the store.
+  monitoring stations of the main wing; limit loads, safety factor 1.5) and the sized
+  structure of the run's final sizing state (skin cells, split spars: docs/cpacs.md) —
+  the aircraft reader's own hand-off writer, fed from the store.
 * ``bdf``: a Nastran deck of the sized model (GRID + K/M as DMIG, large field, ten
   significant digits) with one SUBCASE and FORCE/MOMENT load set per critical case
   snapshot.
@@ -97,7 +98,8 @@ def export_cpacs(src: RunSource, index: int, out: Path) -> tuple[Path, str]:
                          f"{exc}") from None
     reader = inp.config.instantiate(inp.config.aircraft.reader)
     fe = src.fe(index)
-    handoff = gather(src.store, src.run_id, index, fe.lra, src.stations(index))
+    handoff = gather(src.store, src.run_id, index, fe.lra, src.stations(index),
+                     structure=inp.stages.structure, aircraft=inp.aircraft)
     out.parent.mkdir(parents=True, exist_ok=True)
     path = reader.write_results(inp.aircraft, handoff, out.parent)
     if path is None:
@@ -107,8 +109,12 @@ def export_cpacs(src: RunSource, index: int, out: Path) -> tuple[Path, str]:
     path = Path(path)
     if path.resolve() != out.resolve():
         path.replace(out)
+    sized = handoff.structure
+    written = "" if sized is None or not sized.surfaces else (
+        f", the sized structure ({sum(len(s.regions) for s in sized.surfaces)} regions of "
+        f"{len(sized.surfaces)} component segments: skin cells, spar webs and caps)")
     return out, (f"{len(handoff.cases)} critical case snapshots as flightLoadCases, "
-                 f"structural masses in the mass breakdown")
+                 f"structural masses in the mass breakdown{written}")
 
 
 def export_csv(src: RunSource, index: int, out: Path) -> tuple[Path, str]:

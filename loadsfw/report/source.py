@@ -77,13 +77,27 @@ class RunSource:
         return {r.name: r for r in self.store.results(self.run_id, index)}
 
     def read(self, result, name: str) -> np.ndarray | None:
-        """The array ``name`` of a case result (None when the result has none)."""
+        """The array ``name`` of a case result (None when the result has none, or when
+        its arrays were not retained: :meth:`retained` tells which)."""
         if not self.has_array(result, name):
             return None
         return np.asarray(self.store.arrays.read(result.h5_file, f"{result.h5_path}/{name}"))
 
+    @functools.cached_property
+    def not_retained(self) -> frozenset:
+        """``(h5_file, h5_path)`` of the case results whose arrays the run did not retain
+        (``output.retain``, loadsfw.pipeline.retention): their SQL rows, outputs and cut
+        loads are in the store, their HDF5 arrays are not."""
+        from ..pipeline import retention
+        return frozenset(retention.dropped_refs(self.store, self.run_id))
+
+    def retained(self, result) -> bool:
+        """False when the run dropped the arrays of ``result`` (``output.retain``)."""
+        return result is not None and (result.h5_file, result.h5_path) not in self.not_retained
+
     def has_array(self, result, name: str) -> bool:
-        if result is None or result.h5_file is None:
+        """Whether ``result`` has the array ``name`` (False too when it was not retained)."""
+        if result is None or result.h5_file is None or not self.retained(result):
             return False
         with self.h5(result.h5_file) as f:
             return f"{result.h5_path}/{name}" in f

@@ -30,7 +30,8 @@ The mass matrix does not enter (restrained, no inertia). The structure is suppli
 :class:`StiffnessModel`: ``fe(x)`` (the FE model for the sizing vector x) and
 ``stiffness_forms(x, U, V)`` the bilinear forms ``∂(U_iᵀ K_aa V_i)/∂x`` of many vector
 pairs at once — the part that is structural-model specific (the box-beam one assembles
-them element by element from the analytic section-property derivatives).
+them element by element from the analytic section-property derivatives). The flutter
+constraint (:mod:`.aeroelastic_flutter`) also needs ``mass_forms``, the same for M_aa.
 """
 from __future__ import annotations
 

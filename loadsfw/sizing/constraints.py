@@ -79,6 +79,25 @@ class BatchConstraints:
     labels: tuple
 
 
+def farrar_ratio(N_c, E, L, t_bar, F):
+    """Farrar's optimum stiffened-panel ratio and its derivative with respect to the
+    panel's smeared thickness.
+
+    Farrar (1949), Niu, *Airframe Structural Design*, ch. 14: a skin–stringer panel of
+    rib pitch L under the compressive load intensity N fails (flexural/local buckling of
+    the optimum panel) at the mean stress ``σ_f = F √(N E / L)`` (F the efficiency: 0.81
+    for Z stringers); the panel's mean stress is ``σ̄ = N / t̄`` (``t̄ = t + A/b``, skin
+    plus smeared stringers), so the ratio is
+
+        ``g = σ̄ / σ_f = √(N L / E) / (F t̄)``,   ``∂g/∂t̄ = −g / t̄`` (N held).
+
+    The box-beam sizer's ``panel_buckling`` (``N = ε_c (E t + E_s a)``) and the shell
+    wing box's panels (``N`` from the element forces) both use it.
+    ``N_c`` ≥ 0 [N/m] (0 in tension: g = 0)."""
+    g = np.sqrt(np.maximum(N_c, 0.0) * L / E) / (F * t_bar)
+    return g, -g / t_bar
+
+
 def _plate_factor(E, nu):
     return np.pi ** 2 * E / (12.0 * (1.0 - nu ** 2))
 
@@ -96,7 +115,6 @@ def evaluate(batch: BoxBatch, x: np.ndarray, loads: np.ndarray, prm: BatchParame
     S, V, nb, ns, n_w = batch.n, tp.n_v, tp.n_b, tp.n_s, tp.n_w
     tw = x[:, tp.wall_var]                                   # (S, n_w)
     skin = np.arange(2 * nb)
-    a_sk = x[:, tp.wall_str[skin]]                           # (S, 2nb)
     P = batch.nodes
     h_web = np.abs(P[:, :ns, 1] - P[:, ns:, 1])              # (S, ns)
     # ---- material / geometry per wall
@@ -282,7 +300,7 @@ def evaluate(batch: BoxBatch, x: np.ndarray, loads: np.ndarray, prm: BatchParame
             ec = np.maximum(-eps, 0.0)
             om = E * t + Es * a
             tb = t + a
-            g = np.sqrt(ec * om * L / E) / (prm.farrar * tb)
+            g = farrar_ratio(ec * om, E, L, tb, prm.farrar)[0]
             if not grad:
                 return (g,)
             pos = ec > 0

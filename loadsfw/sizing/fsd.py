@@ -10,9 +10,11 @@ strength ratio)::
 with the exponent η = 1/α: 1 where the ratio goes as 1/x (stress), 1/3 where it goes as
 1/x³ (plate buckling: σ ∝ 1/t, σ_cr ∝ t²), so that one step lands on g = 1 when the
 others stay fixed (Haftka & Gürdal, *Elements of Structural Optimization*, 3rd ed., 1992,
-§9.1; Kicher 1966). A step is limited to a factor ``max_change`` and the update repeated
-``inner_iterations`` times under the same loads (the stresses redistribute between the
-parts of a box as it is resized). Variables that own no constraint keep their value.
+§9.1; Kicher 1966); a constraint may carry its own local exponent ``−g/(x ∂g/∂x)``, as
+the fuselage shell's do (:mod:`.fuselage`): a Newton step on ln g. A step is limited to
+a factor ``max_change`` and the update repeated ``inner_iterations`` times under the
+same loads (the stresses redistribute between the parts of a box as it is resized).
+Variables that own no constraint keep their value.
 """
 from __future__ import annotations
 

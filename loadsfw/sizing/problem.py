@@ -6,7 +6,9 @@ section variables come from in x (``sec = base + scale · x[index]``, index −1
 ``base``), its ultimate cut loads in the analysis frame (x outboard, origin at the LRA
 node) and its allowables / buckling geometry. :class:`BoxSizingProblem` groups the
 stations by spar count and evaluates each group vectorised
-(:func:`loadsfw.sizing.constraints.evaluate`).
+(:func:`loadsfw.sizing.constraints.evaluate`). Further constraint blocks over the same x
+(``blocks``: e.g. the fuselage shell, :class:`loadsfw.sizing.fuselage.FuselageStations`,
+any object with ``evaluate(x, aggregate, ks_rho) → ConstraintSet``) are appended.
 """
 from __future__ import annotations
 
@@ -86,6 +88,19 @@ class ConstraintSet:
     def names(self) -> tuple:
         return tuple(f"{k}/{s}/{p}" for s, k, p in zip(self.station, self.kind, self.part))
 
+    @classmethod
+    def concatenate(cls, sets) -> "ConstraintSet":
+        """The rows of several sets over the same x, in order."""
+        sets = list(sets)
+        if len(sets) == 1:
+            return sets[0]
+        return cls(np.concatenate([c.g for c in sets]),
+                   sp.vstack([c.G for c in sets], format="csr"),
+                   sum((c.station for c in sets), ()), sum((c.kind for c in sets), ()),
+                   sum((c.part for c in sets), ()), sum((c.case for c in sets), ()),
+                   np.concatenate([c.owner for c in sets]).astype(int),
+                   np.concatenate([c.exponent for c in sets]))
+
 
 class BoxSizingProblem:
     """Constraints and mass of a set of box stations as functions of x (n,).
@@ -97,12 +112,15 @@ class BoxSizingProblem:
     mass0 : kg -- the part of the mass that does not depend on x.
     kinds : constraint kinds to evaluate (:data:`~loadsfw.sizing.constraints.KINDS`).
     n_points : evaluation points per wall; k_c, farrar : see BatchParameters.
+    blocks : further constraint blocks over x (module docstring), e.g. the fuselage.
     """
 
     def __init__(self, stations: Sequence[StationBox], mass_vector, mass0: float = 0.0,
                  kinds=KINDS, n_points: int = 5, k_c: float = 4.0, farrar: float = 0.81,
-                 exponent_buckling: float = 1.0 / 3.0, chunk: int = 1024) -> None:
+                 exponent_buckling: float = 1.0 / 3.0, chunk: int = 1024,
+                 blocks: Sequence = ()) -> None:
         self.stations = list(stations)
+        self.blocks = list(blocks)
         self.c = np.asarray(mass_vector, float)
         self.mass0 = float(mass0)
         self.n = len(self.c)
@@ -175,7 +193,8 @@ class BoxSizingProblem:
                  per_point: bool = False) -> ConstraintSet:
         """All constraints at x; ``aggregate="station"`` replaces each station's
         constraints by their KS envelope (owner −1, kind ``ks``); ``per_point``: one
-        constraint per wall evaluation point (see :func:`~loadsfw.sizing.constraints.evaluate`)."""
+        constraint per wall evaluation point (see :func:`~loadsfw.sizing.constraints.evaluate`;
+        the blocks' rows are the same either way). The blocks' rows follow the boxes'."""
         rows, cols, vals = [], [], []
         g_all, st_all, kind_all, part_all, case_all, own_all, exp_all = ([] for _ in range(7))
         m0 = 0
@@ -222,7 +241,10 @@ class BoxSizingProblem:
                            np.concatenate(cols) if cols else np.zeros(0, int))),
                          shape=(m0, self.n)).tocsr()
         G.sum_duplicates()
-        return ConstraintSet(np.concatenate(g_all) if g_all else np.zeros(0), G,
-                             tuple(st_all), tuple(kind_all), tuple(part_all), tuple(case_all),
-                             np.concatenate(own_all).astype(int) if own_all else np.zeros(0, int),
-                             np.concatenate(exp_all) if exp_all else np.zeros(0))
+        boxes = ConstraintSet(np.concatenate(g_all) if g_all else np.zeros(0), G,
+                              tuple(st_all), tuple(kind_all), tuple(part_all), tuple(case_all),
+                              np.concatenate(own_all).astype(int) if own_all else np.zeros(0, int),
+                              np.concatenate(exp_all) if exp_all else np.zeros(0))
+        return ConstraintSet.concatenate([boxes] + [b.evaluate(x, aggregate=aggregate,
+                                                               ks_rho=ks_rho)
+                                                    for b in self.blocks])

@@ -16,6 +16,11 @@ tail towards the wing; option ``lra_root: reference`` roots it at the fuselage n
 nearest the aircraft's reference point instead); surfaces hang off their attachment
 nodes.
 
+With ``pylons: beam`` every wing-mounted engine hangs on a massless pylon beam from an
+engine node (an a-set node, child of its wing station in the LRA tree) to an attachment
+node tied to that station by an RBE2 (:mod:`.pylons`); the pylons carry no sizing
+variables and are not in ``geo.conn`` (:func:`pylon_stiffness`).
+
 Section properties at each station come from :class:`loadsfw.sections.BoxSection`
 (surfaces) and :func:`loadsfw.sections.shell.shell_section` (fuselage); an element takes
 the mean of its two end stations. The beam axis is the elastic axis (no stiffness
@@ -97,6 +102,39 @@ class BoxBeamOptions:
                                 default=300e6)
     sizing_shear: float = _doc("allowable shear stress of the initial sizing [Pa]",
                                default=150e6)
+    pylons: Literal["none", "beam"] = _doc(
+        "pylon–wing connection: none (engines are mass points of the mass model) or beam "
+        "(an engine node on a pylon beam to the wing box, plugins/beam/pylons.py)",
+        default="none")
+    pylon_engines: tuple[tuple[float, ...], ...] = _doc(
+        "engine positions [x, y, z] m (each with its mirror image) where the aircraft file "
+        "has no engines; used with pylons: beam", default=())
+    pylon_stiffness: Literal["frequency", "properties"] = _doc(
+        "pylon stiffness from target engine frequencies on a rigid wing, or given section "
+        "properties", default="frequency")
+    pylon_frequencies: tuple[float, ...] = _doc(
+        "engine-on-pylon (pitch, yaw) frequencies [Hz] on a rigid wing (an assumption of "
+        "the order of underwing turbofan installations)", default=(3.0, 2.5))
+    pylon_engine_mass: float = _doc("engine mass the frequency targets refer to [kg]",
+                                    default=3600.0, meta={"gt": 0.0})
+    pylon_axial_factor: float = _doc("axial (fore-aft) engine frequency / the higher of "
+                                     "pitch and yaw", default=4.0, meta={"gt": 0.0})
+    pylon_properties: tuple[float, ...] = _doc(
+        "pylon_stiffness: properties — EA [N], EI_y (lateral), EI_z (vertical), GJ [N·m²]",
+        default=(1.0e9, 1.0e8, 1.0e8, 5.0e7))
+
+
+def pylon_stiffness(geo, n_g: int, select=None) -> sp.csr_array:
+    """K_gg contribution (n_g, n_g) of the (massless) pylon beams of ``geo.pylons``
+    (``select``: a boolean mask of the pylons to include)."""
+    pyl = geo.pylons
+    sel = np.ones(len(pyl), bool) if select is None else np.asarray(select, bool)
+    conn = pyl.conn[sel]
+    sec = BeamSections(**{f: getattr(pyl.sections, f)[sel]
+                          for f in ("EA", "GJ", "EI_y", "EI_z")})
+    Ke, _ = beam_matrices(geo.xyz_g[conn[:, 0]], geo.xyz_g[conn[:, 1]], pyl.v[sel], sec,
+                          mass=False)
+    return assemble(element_dofs(conn), Ke, n_g).tocsr()
 
 
 class BoxBeamModel(StructuralModel):
@@ -233,6 +271,8 @@ class BoxBeamModel(StructuralModel):
         K_gg, M_gg = assemble(dofs, Ke, n_g), assemble(dofs, Me, n_g)
         if len(geo.lumped_nodes):
             M_gg = (M_gg + lumped_mass_matrix(geo.lumped_nodes, geo.lumped_mass, n_g)).tocsr()
+        if len(geo.pylons):
+            K_gg = (K_gg + pylon_stiffness(geo, n_g)).tocsr()
         T = geo.T_ga
         K_aa = (T.T @ K_gg @ T).tocsr()
         M_aa = (T.T @ M_gg @ T).tocsr()
@@ -249,7 +289,7 @@ class BoxBeamModel(StructuralModel):
                 "n_dependent_nodes": int(sum(len(lk.dependent) for lk in geo.links)),
                 "n_sizing_variables": int(len(sizing)),
                 "rib_mass_kg": float(geo.lumped_mass.sum()),
-                "initial_sizing": geo.initial_sizing}
+                "initial_sizing": geo.initial_sizing, "n_pylons": int(len(geo.pylons))}
         for s in geo.surfaces:
             info[f"stations_{s.label}"] = int(len(s.eta))
         return FEModel(K_aa=K_aa, M_aa=M_aa, lra=lra, component_mass=comp_mass, K_gg=K_gg,

@@ -12,6 +12,10 @@ Built once per aircraft by :func:`build_geometry` from the station geometry of
 * RBE2 links from each surface root to its carrier (the fuselage node at the root's x,
   or the nearest node of the parent surface / first component segment);
 * rib masses lumped at the nearest station node of each side;
+* with ``pylons: beam`` an engine node and a pylon attachment node per wing-mounted
+  engine (:mod:`.pylons`; ids ``(2 + 2 n_surfaces) 1000 + 1 …`` and ``… + 501 …``), the
+  attachment tied to the wing station node by an RBE2, the engine node a child of that
+  station in the LRA tree;
 * the LRA tree on the a-set (the g-set minus the dependent root nodes), rooted at the
   fuselage node at the main-wing attachment (``lra_root: wing``, so that fuselage cut
   loads sum from the nose and from the tail towards the wing) or at the fuselage node
@@ -30,6 +34,7 @@ from loadsfw.sections import Material
 
 from .geometry import (DEFAULT_ALUMINIUM, fuselage_geometry, surface_component_names,
                        surface_geometry)
+from .pylons import Pylons, add_pylons, engine_installations, no_pylons
 from .sizing import build_layout
 
 
@@ -61,6 +66,7 @@ class ModelGeometry:
     lumped_mass: np.ndarray           # (k,) kg
     lumped_comp: tuple                # (k,) component of each
     initial_sizing: str = "cpacs"     # what the initial sizing was based on
+    pylons: Pylons = dataclasses.field(default_factory=no_pylons)   # option pylons: beam
 
 
 def build_geometry(ac, o) -> ModelGeometry:
@@ -76,16 +82,22 @@ def build_geometry(ac, o) -> ModelGeometry:
     def on_wing(point, name):
         cs = main.component_segments[0] if main.component_segments else None
         if cs is None:
-            return False
+            return None
         eta, _, dist = cs.eta_xsi(point)
         if abs(point[1]) > fus_half and dist < 5.0:
             extra[main.uid].append(eta)
-            return True
-        return False
+            return eta
+        return None
 
-    for e in ac.engines:
-        if not on_wing(e.position, e.uid):
+    pylon = o.pylons == "beam"
+    wing_engines = []                 # (engine, CS eta) of the pylons
+    for e in (engine_installations(ac, o) if pylon else ac.engines):
+        p = np.asarray(e.position, float)
+        eta = on_wing(p * [1.0, -1.0, 1.0] if pylon and p[1] < 0 else p, e.uid)
+        if eta is None:
             attach_x[f"engine:{e.uid}"] = float(e.position[0])
+        elif pylon:
+            wing_engines.append((e, eta))
     for g in ac.landing_gear:
         if not on_wing(g.position, g.uid):
             attach_x[f"gear:{g.uid}"] = float(g.position[0])
@@ -181,6 +193,14 @@ def build_geometry(ac, o) -> ModelGeometry:
                 sta.append(st_offset[j] + i)
                 stb.append(st_offset[j] + i + 1)
                 ce.append(s.component)
+    # ---- pylons: engine and attachment nodes (plugins/beam/pylons.py)
+    pylons, pylon_links = no_pylons(), []
+    if wing_engines:
+        j_main = next(j for j, s in enumerate(surfaces)
+                      if s.wing_uid == main.uid and s.label == s.component)
+        pylons, pylon_links = add_pylons(ac, o, surfaces, surf_nodes,
+                                         [(e, j_main, eta) for e, eta in wing_engines],
+                                         xyz, ids, cnode)
     xyz = np.asarray(xyz, float)
     # ---- rib masses, lumped at the nearest station node of each side
     l_nodes, l_mass, l_comp = [], [], []
@@ -211,6 +231,7 @@ def build_geometry(ac, o) -> ModelGeometry:
                 continue
             links.append(RigidLink(ind, (root,)))
             root_parent[root] = ind
+    links += [RigidLink(st, (a,)) for st, a in pylon_links]
     # merge links with the same independent node
     merged = {}
     for lk in links:
@@ -233,6 +254,7 @@ def build_geometry(ac, o) -> ModelGeometry:
             for i in range(1, len(idx)):
                 p = idx[i - 1]
                 parent_g[idx[i]] = root_parent.get(p, p)
+    parent_g[pylons.engine] = pylons.station          # engine nodes hang off their station
     pos = -np.ones(n_g, int)
     pos[a_nodes] = np.arange(len(a_nodes))
     parent_a = np.array([-1 if parent_g[g] < 0 else pos[parent_g[g]] for g in a_nodes])
@@ -245,4 +267,4 @@ def build_geometry(ac, o) -> ModelGeometry:
                      np.asarray(sta), np.asarray(stb), tuple(ce), links, T_ga, a_nodes,
                      parent_a, layout, sc0, np.asarray(l_nodes, int),
                      np.asarray(l_mass, float), tuple(l_comp),
-                         "bending" if lift is not None else "cpacs")
+                     "bending" if lift is not None else "cpacs", pylons)

@@ -111,7 +111,8 @@ class CpacsReader(AircraftReader):
     def write_results(self, aircraft, results, out_dir) -> Path:
         """A copy of the input CPACS with the structural wing masses, the design masses and
         the critical cases as CPACS 3.5 ``flightLoadCases``: nodal loads on the LRA nodes of
-        each wing, cut loads at its monitoring stations (limit loads; safety factor 1.5)."""
+        each wing, cut loads at its monitoring stations (limit loads; safety factor 1.5);
+        and the sized structure when ``results`` carries one (``SizedHandOff``)."""
         from .writer import FlightLoadCaseRecord, LoadPointSet, LoadSet, write_results
         from pathlib import Path as _P
         import numpy as np
@@ -150,4 +151,5 @@ class CpacsReader(AircraftReader):
                 description="; ".join(c.reasons)[:2000]))
         target = _P(out_dir) / (_P(aircraft.source).stem + "_loadsfw.xml")
         return write_results(aircraft.source, target, masses, aircraft.design_masses,
-                             point_sets, cases)
+                             point_sets, cases, structure=getattr(results, "structure", None),
+                             aircraft=aircraft)

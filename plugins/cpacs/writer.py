@@ -6,6 +6,8 @@ What a CPACS user expects back from a loads/sizing loop:
   mStructure/mWingsStructure/mWingStructure/massDescription`` (one per wing, ``parentUID``
   = wing uID, mass [kg], ``location`` = CoG [m]) and, when known, ``designMasses``
   (mTOM, mZFM, mMLM) and ``mOEM/massDescription``;
+* the sized wingbox of the final iteration (skin cells, split spars with their
+  cross-sections, :mod:`.structure_writer`) when a ``structure`` is given;
 * the critical loads as CPACS 3.5 ``model/analyses/loadAnalysis/loadCases/
   flightLoadCases/flightLoadCase`` with ``specification`` (ISA, altitude, Mach, safety
   factor, sizing type, design speed, load factors, weight-and-balance uID) and
@@ -119,7 +121,7 @@ def _mass_description(parent, uid: str, name: str, mass: float, cog=None, parent
 
 def write_results(source: str | Path, target: str | Path, wing_masses: dict | None = None,
                   design_masses: DesignMasses | None = None, point_sets=(), cases=(),
-                  model_uid: str | None = None) -> Path:
+                  model_uid: str | None = None, structure=None, aircraft=None) -> Path:
     """Copy ``source`` to ``target`` with the results added.
 
     Parameters
@@ -127,12 +129,26 @@ def write_results(source: str | Path, target: str | Path, wing_masses: dict | No
     wing_masses : {wing uID: (mass kg, cog (3,) m or None)}
     design_masses : written to ``designMasses`` / ``mOEM`` when given
     point_sets : LoadPointSet sequence; cases : FlightLoadCaseRecord sequence
+    structure : :class:`loadsfw.pipeline.handoff.SizedStructure` or None -- written into
+        the component segments (:func:`.structure_writer.write_structure`); ``aircraft``
+        is the Aircraft read from ``source`` (read again when None)
     """
     doc = parse(source)
     model = select_model(doc, model_uid)
     root = doc.root
-    analyses = _path(model, "analyses")
-    mb = _path(analyses, "massBreakdown")
+    if structure is not None and structure.surfaces:
+        from .structure_writer import write_structure
+        if aircraft is None:
+            from .reader import CpacsReader
+            aircraft = CpacsReader().read(source)
+        notes = write_structure(doc, aircraft, structure)
+        if notes:
+            warnings.warn(f"{target}: sized structure written, except: " + "; ".join(notes),
+                          CpacsWarning, stacklevel=2)
+    analyses = _path(model, "analyses") if (wing_masses or design_masses is not None
+                                            or point_sets or cases) else None
+    mb = _path(analyses, "massBreakdown") if (wing_masses or design_masses is not None) \
+        else None
     for uid, (mass, cog) in (wing_masses or {}).items():
         doc.ref(uid, model, "wing")
         muid = f"{uid}_structure_mass"

@@ -49,8 +49,8 @@ class StandardMassModel(MassModel):
 
     def _nodes(self, fe, component: str | None) -> np.ndarray:
         comp = np.array(fe.lra.component)
-        if component is None:
-            return np.arange(fe.lra.n_nodes)
+        if component is None:   # any node of the aircraft's LRA, not the extra a-set nodes
+            return _carrier_nodes(fe)  # of a shell wing box (``*_retained``)
         idx = np.nonzero(comp == component)[0]
         if len(idx) == 0:
             raise InputError(f"the structural model has no component {component!r}; "
@@ -108,7 +108,7 @@ class StandardMassModel(MassModel):
                 jxx, jyy, jzz, jxy, jxz, jyz = item.inertia
                 J = np.array([[jxx, -jxy, -jxz], [-jxy, jyy, -jyz], [-jxz, -jyz, jzz]])
             out.append((item.name or item.uid, np.asarray(item.cog, float).reshape(1, 3),
-                        np.array([item.mass]), np.arange(fe.lra.n_nodes), J[None]))
+                        np.array([item.mass]), _carrier_nodes(fe), J[None]))
         return out
 
     def _matrix(self, fe, clouds) -> sp.csr_array:
@@ -156,7 +156,7 @@ class StandardMassModel(MassModel):
                  + sum(float(c[2] @ c[1][:, 0]) for c in sec)) / dm.oem
         axis = self._fuselage_axis(aircraft)
         fus_nodes = self._nodes(fe, "fuselage") if "fuselage" in fe.lra.component else \
-            np.arange(fe.lra.n_nodes)
+            _carrier_nodes(fe)
         max_payload = dm.mzfm - dm.oem
         tanks = fill_order(tanks_of(aircraft), opts.fill_sequence)
         capacity = sum(t.capacity(opts.fuel_density, opts.usable_fuel) for t in tanks)
@@ -193,7 +193,7 @@ class StandardMassModel(MassModel):
             clouds = []
             for tank, m in per_tank:
                 pts, tm = tank_fuel_cloud(tank, m, opts.fuel_density)
-                clouds.append((f"fuel {tank.uid}", pts, tm, np.arange(fe.lra.n_nodes)))
+                clouds.append((f"fuel {tank.uid}", pts, tm, _carrier_nodes(fe)))
             rest_m = dm.oem + fuel
             rest_x = (dm.oem * oem_x + sum(float(c[2] @ c[1][:, 0]) for c in clouds)) / rest_m
             target_x = None
@@ -297,3 +297,11 @@ def _target(total, dm) -> float | None:
 def _describe(spec, payload: float, fuel: float) -> str:
     return (f"payload {payload:.0f} kg ({spec.loading}), fuel {fuel:.0f} kg"
             + (f", total {spec.total}" if spec.total is not None else ""))
+
+
+def _carrier_nodes(fe) -> np.ndarray:
+    """The LRA nodes a mass may be lumped to when no component is named: all but the extra
+    retained a-set nodes of a shell wing box (component ``<surface>_retained``: spar-cap and
+    rib-web points, not points of the loads reference axis)."""
+    return np.array([i for i, c in enumerate(fe.lra.component)
+                     if not str(c).endswith("_retained")], int)

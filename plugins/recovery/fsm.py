@@ -29,7 +29,7 @@ from .summation import cut_loads, summation_matrix
 @dataclasses.dataclass(frozen=True)
 class RecoveryOptions:
     components: tuple[str, ...] | None = dataclasses.field(default=None, metadata={
-        "doc": "components whose LRA edges get automatic stations (default: all)"})
+        "doc": "components whose LRA edges get automatic stations (default: all but the retained a-set nodes of a shell wing box)"})
     automatic: bool = dataclasses.field(default=True, metadata={
         "doc": "a station on every LRA edge"})
     stations: tuple[StationSpec, ...] = dataclasses.field(default=(), metadata={

@@ -59,7 +59,8 @@ class StationSpec:
 def tree_stations(lra: LoadsReferenceAxis, components: tuple[str, ...] | None = None
                   ) -> list[MonitoringStation]:
     """A station on every edge of the LRA tree whose outboard node lies in one of
-    ``components`` (all when ``None``), named ``<component>/<k>`` with k counted from the
+    ``components`` (when ``None``: all but the extra retained a-set nodes of a shell wing
+    box, components ``<surface>_retained``, whose edges are not load paths), named ``<component>/<k>`` with k counted from the
     root of that component outwards (per branch: ``<component>/<branch>.<k>`` when a
     component has several branches, e.g. the two fuselage halves)."""
     kids = children_of(lra)
@@ -73,7 +74,7 @@ def tree_stations(lra: LoadsReferenceAxis, components: tuple[str, ...] | None = 
         if p < 0:
             continue
         comp = lra.component[c]
-        if components is not None and comp not in components:
+        if (comp.endswith("_retained") if components is None else comp not in components):
             continue
         chains = branches.setdefault(comp, [])
         for chain in chains:      # continue the chain whose last outboard node is p

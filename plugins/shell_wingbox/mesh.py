@@ -53,6 +53,10 @@ class WingMesh:
     sections : list of (station k, all node indices of the rib section).
     n_cells, n_spars : int; spar_index : (n_spars,) -- which BoxSection spars are used.
     stringer_count : (n_cells,) int -- stringers per cell per cover.
+    spar_nodes : (K, n_spars, J) int -- the nodes of every rib section on the spar lines,
+        front spar first, from the lower cap (j = 0) to the upper cap (j = J − 1).
+    perimeters : list of (m,) int -- per station the nodes of the rib-section perimeter
+        (skins and spars).
     """
 
     xyz: np.ndarray
@@ -72,6 +76,8 @@ class WingMesh:
     spar_index: np.ndarray
     stringer_count: np.ndarray
     grid_shape: tuple
+    spar_nodes: np.ndarray | None = None   # (K, n_spars, J) rib-section nodes on the spars
+    perimeters: list | None = None         # per station the rib-section perimeter nodes
 
     @property
     def n_nodes(self) -> int:
@@ -191,16 +197,18 @@ def wing_mesh(surf, span_elements: int = 2, web_elements: int = 2,
             bv.append(chord_s)
     beams = np.concatenate(beams)
 
-    spiders, sections = [], []
+    spar_nodes = idx[::span_elements][:, spar_col, :]                # (K, n_sp, J)
+    spiders, sections, perimeters = [], [], []
+    per = np.zeros((I, J), bool)
+    per[:, 0] = per[:, -1] = True
+    per[spar_col, :] = True
     for k in range(K):
         s = k * span_elements
         sec = idx[s][idx[s] >= 0]
+        perimeters.append(idx[s][per])
         if spider_points == "corners":
             ind = np.array([idx[s, i, j] for i in spar_col for j in (0, J - 1)])
         elif spider_points == "perimeter":
-            per = np.zeros((I, J), bool)
-            per[:, 0] = per[:, -1] = True
-            per[spar_col, :] = True
             ind = idx[s][per]
         else:
             raise ValueError(f"spider_points {spider_points!r}: expected 'corners' or "
@@ -211,4 +219,4 @@ def wing_mesh(surf, span_elements: int = 2, web_elements: int = 2,
                     np.concatenate(qb).astype(int), beams, np.concatenate(bg),
                     np.concatenate(bp).astype(int), np.concatenate(bb).astype(int),
                     np.concatenate(bv), spiders, sections, n_cells, n_sp, spars,
-                    n_str, (S, I, J))
+                    n_str, (S, I, J), spar_nodes, perimeters)

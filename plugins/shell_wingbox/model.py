@@ -15,7 +15,8 @@ Sizing state: the box-beam variables of every non-shell surface and of the fusel
 followed by the shell regions' variables ``<label>/<part>/rNN`` (region NN = the bays
 between ``bays_per_region`` consecutive stations; parts as in box-beam: ``upper_skin/bK``,
 ``lower_skin/bK``, ``sparK/web`` [m], ``upper_stringers/bK``, ``lower_stringers/bK``
-(area of one stringer), ``sparK/upper_cap``, ``sparK/lower_cap`` [m²]). The right side is
+(area of one stringer), ``sparK/upper_cap``, ``sparK/lower_cap`` [m²]), then one rib-web
+thickness per station rib ``<label>/rib/sNN`` [m]. The right side is
 meshed and reduced, the left side is its mirror image (reflection of the reduced
 matrices: u_y, θ_x, θ_z change sign).
 """
@@ -32,10 +33,11 @@ from loadsfw.contracts.structure import FEModel, LoadsReferenceAxis, SizingState
 from loadsfw.errors import InputError
 from loadsfw.fe import assemble, beam_matrices
 from loadsfw.fe.assembly import element_dofs, lumped_mass_matrix
-from loadsfw.plugins.beam.model import BoxBeamModel, BoxBeamOptions, _doc
+from loadsfw.plugins.beam.model import BoxBeamModel, BoxBeamOptions, _doc, pylon_stiffness
 from loadsfw.sections import BoxSection
 
 from .mesh import GROUPS, WingMesh, wing_mesh
+from .connections import extended_sets, retained_set, side_pylons
 from .superelement import GroupMaterials, WingSuperelement, build_side
 
 #: sign of each DoF component under the reflection y → -y
@@ -69,12 +71,30 @@ class ShellWingboxOptions(BoxBeamOptions):
                                                           default="QUAD4")
     guyan_block: int = _doc("right-hand sides per block of the Guyan reduction",
                             default=128, meta={"min": 1})
+    retained: Literal["lra", "lra+caps", "lra+ribs", "lra+caps+ribs"] = _doc(
+        "a-set of the reduced wing: the LRA nodes, plus per rib section the spar-cap "
+        "corners and/or the rib-web nodes inside the section (section distortion, rib "
+        "plate modes); the extra nodes join the LRA as <component>_retained children of "
+        "their station", default="lra")
+    pylon_connection: Literal["rbe3", "rbe2"] = _doc(
+        "pylon attachment to the front- and rear-spar lower caps of the engine's rib "
+        "section (pylons: beam): RBE3 (load distribution) or RBE2 (rigid fitting)",
+        default="rbe3")
+
+    def __post_init__(self) -> None:
+        if self.pylons == "beam" and self.pylon_connection == "rbe2" and "caps" in self.retained:
+            raise InputError("pylon_connection rbe2 makes fitting points at the spar caps "
+                             "dependent, which retained: " + self.retained + " keeps in the "
+                             "a-set: use pylon_connection: rbe3",
+                             place="structure.options.pylon_connection")
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class ShellLayout:
     """Sizing layout of one shell surface: variable offset, region of every bay, and
-    the variable index of every quad / beam (-1: rib, not sized)."""
+    the variable index of every quad / beam. The regions' variables (``per_region``
+    each) are followed by one rib web thickness per station rib (``<label>/rib/sNN``,
+    index ``rib_start + k`` for station k)."""
 
     label: str
     surface: int              # index into the box-beam geometry's surfaces
@@ -87,6 +107,7 @@ class ShellLayout:
     region: np.ndarray        # (n_bays,) region of each station bay
     group_offset: dict        # group -> offset of its variables within a region
     per_region: int           # variables per region
+    rib_start: int = -1       # variable of the rib of station 0 (one per station rib)
 
     def var(self, group: str, bay, part) -> np.ndarray:
         """Variable index of ``group`` (:data:`.mesh.GROUPS`) of ``part`` in ``bay``."""
@@ -167,7 +188,18 @@ class ShellWingboxModel(StructuralModel):
                         up.append((o.max_stringer_area if g.startswith("a_") else o.max_cap_area)
                                   if area else o.max_thickness)
                         k += 1
-            quad_var = np.where(mesh.quad_group == GROUPS.index("rib"), -1,
+            rib_start = k                  # one rib web thickness per station rib
+            for r in range(len(s.boxes)):
+                names.append(f"{s.label}/rib/s{r:02d}")
+                comps.append(s.component)
+                regs.append(f"rib/s{r:02d}")
+                units.append("m")
+                vals.append(o.rib_thickness)
+                lo.append(o.min_thickness)
+                up.append(o.max_thickness)
+                k += 1
+            quad_var = np.where(mesh.quad_group == GROUPS.index("rib"),
+                                rib_start + mesh.quad_bay,
                                 start + region[np.minimum(mesh.quad_bay, n_bays - 1)] * acc
                                 + np.array([goff.get(GROUPS[g], 0) for g in mesh.quad_group])
                                 + mesh.quad_part)
@@ -175,7 +207,7 @@ class ShellWingboxModel(StructuralModel):
                         + np.array([goff[GROUPS[g]] for g in mesh.beam_group]) + mesh.beam_part)
             shells.append(ShellLayout(s.label, j, mesh, start, k - start, quad_var, beam_var,
                                       GroupMaterials.from_box(s.boxes[0].materials),
-                                      region, goff, acc))
+                                      region, goff, acc, rib_start))
         vals = np.clip(vals, lo, up)
         state = SizingState(tuple(ref.names[i] for i in keep) + tuple(names),
                             np.concatenate([ref.values[keep], vals]),
@@ -190,7 +222,8 @@ class ShellWingboxModel(StructuralModel):
 
     def initial_sizing(self, aircraft) -> SizingState:
         """Box-beam variables of the other surfaces and the fuselage, then the shell
-        regions' thicknesses and areas (initial values: the box-beam boxes' means)."""
+        regions' thicknesses and areas (initial values: the box-beam boxes' means), then
+        the station ribs' web thicknesses (initial: the option ``rib_thickness``)."""
         return self.layout(aircraft)[3]
 
     def _split(self, aircraft, sizing: SizingState):
@@ -238,6 +271,18 @@ class ShellWingboxModel(StructuralModel):
                                               n_g)).tocsr()
             for c, m in zip(np.array(geo.lumped_comp)[lk], geo.lumped_mass[lk]):
                 comp_mass[c] = comp_mass.get(c, 0.0) + float(m)
+        # pylons of the beam surfaces (those of the shell surfaces are in the superelement)
+        on_beam = ~np.isin(geo.pylons.surface, list(shell_surf))
+        if on_beam.any():
+            K_gg = (K_gg + pylon_stiffness(geo, n_g, on_beam)).tocsr()
+        # retained rib-section nodes: extra g/a-set nodes after the box-beam ones
+        rs = retained_set(geo, shells, _surface_nodes, o.root_connection, o.retained)
+        xyz_g, ids, comp_g, T, a, parent_a = extended_sets(geo, rs)
+        if len(rs):
+            n_g = 6 * len(xyz_g)
+            K_gg, M_gg = sp.csr_array(K_gg), sp.csr_array(M_gg)
+            K_gg.resize((n_g, n_g))
+            M_gg.resize((n_g, n_g))
         # shell surfaces: reduce the right side, mirror for the left
         self.superelements = {}
         self._built = (aircraft, v.tobytes())
@@ -247,13 +292,17 @@ class ShellWingboxModel(StructuralModel):
             surf = geo.surfaces[sh.surface]
             t_q = np.where(sh.quad_var >= 0, v[np.maximum(sh.quad_var, 0)], o.rib_thickness)
             a_b = v[sh.beam_var]
+            pyl, eng = side_pylons(geo, sh.surface)
             se = build_side(sh.mesh, surf.nodes, t_q, a_b, sh.materials,
                             root_connection=o.root_connection, bending=o.shell_bending,
-                            block=o.guyan_block)
+                            block=o.guyan_block, pylons=pyl,
+                            pylon_connection=o.pylon_connection, retained=o.retained)
             self.superelements[(sh.label, "r")] = se
             info_g = dict(se.reduction.info)
             sides = _surface_nodes(geo, sh.surface)
             for side, idx in sides.items():
+                idx = (list(idx) + eng.get(side, [])          # + engine, retained nodes
+                       + list(rs.g.get((sh.label, side), [])))
                 d = (6 * np.asarray(idx)[:, None] + np.arange(6)).ravel()
                 s = np.tile(MIRROR, len(idx)) if side == "l" else np.ones(len(d))
                 Ks = s[:, None] * se.K_red * s[None, :]
@@ -267,14 +316,11 @@ class ShellWingboxModel(StructuralModel):
             r, c = np.concatenate(rows), np.concatenate(cols)
             K_gg = (K_gg + sp.coo_array((np.concatenate(kv), (r, c)), shape=(n_g, n_g))).tocsr()
             M_gg = (M_gg + sp.coo_array((np.concatenate(mv), (r, c)), shape=(n_g, n_g))).tocsr()
-        T = geo.T_ga
         K_aa = (T.T @ K_gg @ T).tocsr()
         M_aa = (T.T @ M_gg @ T).tocsr()
         K_aa = (0.5 * (K_aa + K_aa.T)).tocsr()
         M_aa = (0.5 * (M_aa + M_aa.T)).tocsr()
-        a = geo.a_nodes
-        lra = LoadsReferenceAxis(ids[a], geo.xyz_g[a], geo.parent_a,
-                                 tuple(geo.comp_g[i] for i in a))
+        lra = LoadsReferenceAxis(ids[a], xyz_g[a], parent_a, tuple(comp_g[i] for i in a))
         info = {"method": self.name, "n_beam_elements": int(keep_e.sum()),
                 "n_sizing_variables": int(len(sizing))}
         for sh in shells:
@@ -283,6 +329,8 @@ class ShellWingboxModel(StructuralModel):
             info[f"{sh.label}_beams_per_side"] = int(len(m.beams))
             info[f"{sh.label}_nodes_per_side"] = int(m.n_nodes)
             info[f"{sh.label}_stations"] = int(len(m.spiders))
+            info[f"{sh.label}_retained_nodes_per_side"] = int(
+                len(rs.g.get((sh.label, "r"), ())))
         info.update({f"guyan_{k}": val for k, val in info_g.items()})
         return FEModel(K_aa=K_aa, M_aa=M_aa, lra=lra, component_mass=comp_mass, K_gg=K_gg,
                        M_gg=M_gg, T_ga=T, info=info)
@@ -302,6 +350,8 @@ class ShellWingboxModel(StructuralModel):
         t_q = np.where(sh.quad_var >= 0, v[np.maximum(sh.quad_var, 0)], o.rib_thickness)
         return build_side(sh.mesh, geo.surfaces[sh.surface].nodes, t_q, v[sh.beam_var],
                           sh.materials, root_connection=o.root_connection,
+                          pylons=side_pylons(geo, sh.surface)[0],
+                          pylon_connection=o.pylon_connection, retained=o.retained,
                           bending=o.shell_bending, block=o.guyan_block)
 
     def sizing_problem(self, task, options):
@@ -323,7 +373,10 @@ class ShellWingboxModel(StructuralModel):
             raise InputError(f"shell-wingbox: no shell surface {label!r} built")
         geo, _, shells, _ = self.layout(aircraft)
         sh = next(s for s in shells if s.label == label)
-        idx = _surface_nodes(geo, sh.surface)[side]
+        rs = retained_set(geo, shells, _surface_nodes, self.options.root_connection,
+                          self.options.retained)
+        idx = (_surface_nodes(geo, sh.surface)[side] + side_pylons(geo, sh.surface)[1].get(
+            side, []) + list(rs.g.get((label, side), [])))   # stations, engines, retained
         u_g = fe.T_ga @ np.asarray(u_a, float)
         d = (6 * np.asarray(idx)[:, None] + np.arange(6)).ravel()
         u_st = u_g[d] * (np.tile(MIRROR, len(idx)) if side == "l" else 1.0)

@@ -27,15 +27,41 @@ From these, at any x (analytic gradients, the FD agreement is tested):
                           σ_x + σ_y ≥ 0, else σ_c) for skins and webs; ``|σ| / F`` for
                           stringers and caps
 ``skin_buckling``         ``R_c + R_s² ≤ 1`` of the skin plate between stringers and ribs
-                          (simply supported; Bruhn C5), ``σ_cr = k_c π²E/(12(1−ν²)) (t/b)²``,
-                          ``τ_cr = k_s … (t/b)²``, ``k_s = 5.35 + 4 (b/a)²`` (b the local
-                          stringer spacing, a the rib pitch)
+                          (simply supported; Bruhn C5),
+                          ``σ_cr = k_c π²E/(12(1−ν²)) (t/b)²``, ``τ_cr = k_s … (t/b)²``,
+                          ``k_s = 5.35 + 4 (b/a)²`` (b the local stringer spacing, a the
+                          rib pitch)
 ``web_buckling``          ``|τ| / τ_cr`` of the spar web panel (b = min(h, a), a the
                           option ``web_stiffener_pitch``, the rib pitch when 0)
+``panel_buckling``        Farrar's optimum stiffened panel (Niu ch. 14, Farrar 1949; the
+                          box-beam sizer's method): ``√(N L / E) / (F t̄) ≤ 1``, ``t̄ = t +
+                          A/b``, L the rib pitch (the bay's station spacing), F the option
+                          ``farrar_efficiency``; N the compressive load intensity of the
+                          panel between two spars and two ribs, **area-weighted over the
+                          panel**: ``N = (Σ_q σ_x t A_q + Σ_s σ_s A ℓ_s) / Σ_q A_q`` (skin
+                          quads q, stringer beams s of the cell in the bay); owned by the
+                          stringer variable (fully-stressed exponent ``t̄ b / A``, a Newton
+                          step on ln g); no shear interaction (as in the box-beam sizer)
 ========================= ==============================================================
 
-``panel_buckling`` (Farrar) is not evaluated on the shell model (the skin plate
-buckling between stringers and the stringer strength cover the cover panels).
+**Ribs**: one web thickness per station rib (``<label>/rib/sNN``). The rib at the
+outboard station ``i_c`` of a loaded bay is evaluated under the bay's load rows (the same
+unit solutions): ``strength`` (von Mises, web material) and ``web_buckling`` of the rib
+web panel between the covers and the rib stiffeners (``b = min(h, a)``, h the rib height,
+a the option ``web_stiffener_pitch``, the cell width between spars when 0), part
+``rib/sNN``. The cut loads are applied at the tip, so a rib carries the distortion of the
+box under its station's cut load (taper, shear-flow redistribution), not the local
+introduction of its station's nodal loads, and the linear model has no crushing pressure
+from the covers' bending curvature (Brazier 1927: N κ per unit cover area, N the cover
+load intensity, κ the bending curvature; not modelled): rib sizes are a lower bound.
+The root rib (station 0) owns no constraint and keeps its value.
+
+**Fuselage**: the box-beam sizer's fuselage block (:func:`loadsfw.plugins.sizing.boxbeam.
+fuselage_block`, :mod:`loadsfw.sizing.fuselage`; sizer option ``fuselage``) over the
+fuselage variables, which the shell model shares with the box-beam model; its rows follow
+the shell rows. **Mass**, linear in x: the shell elements (``ρ t A``, ``ρ A ℓ``, both
+sides) and, for the other components, the box-beam element mass jacobian.
+
 Each constraint (station, kind, part) is the maximum over the bay's elements of the part
 and the load rows, with the gradient of the governing element and row. Per element and
 constraint only the :data:`KEEP_ROWS` rows with the largest ratios at the analysed sizing
@@ -51,14 +77,13 @@ import scipy.sparse as sp
 from loadsfw.errors import InputError
 from loadsfw.fe.shell_section import isotropic_plane_stress
 from loadsfw.fe.solve import static
-from loadsfw.plugins.sizing.boxbeam import _allowables
+from loadsfw.plugins.sizing.boxbeam import _allowables, fuselage_block
 from loadsfw.sizing.constraints import _plate_factor, ks_aggregate
 from loadsfw.sizing.problem import ConstraintSet
 
 from .mesh import GROUPS
-from .stress import shell_strains, von_mises
-
-_SKIN, _WEB, _ROD = 0, 1, 2
+from .ratios import _PANEL, _ROD, _SKIN, _WEB, pair_values, panel_pairs, prune
+from .stress import shell_strains
 #: load rows kept per element and constraint: those with the largest ratios at the
 #: analysed sizing (the governing row and the next ones)
 KEEP_ROWS = 4
@@ -70,7 +95,7 @@ class ShellSizingProblem:
     ``stations``, :meth:`mass`, :meth:`evaluate`)."""
 
     def __init__(self, pairs: dict, keys: list, cases: list, c, mass0: float,
-                 stations, exponent_buckling: float) -> None:
+                 stations, exponent_buckling: float, blocks=()) -> None:
         self.p = pairs
         self.keys = keys                      # constraint group -> (station, kind, part)
         self.cases = cases                    # constraint group -> case names of the rows
@@ -79,18 +104,28 @@ class ShellSizingProblem:
         self.mass0 = float(mass0)
         self.stations = list(stations)
         self.exponent_buckling = float(exponent_buckling)
+        #: further constraint blocks over x (``evaluate(x, aggregate, ks_rho)``), e.g. the
+        #: fuselage shell (:class:`loadsfw.sizing.fuselage.FuselageStations`)
+        self.blocks = list(blocks)
 
     def mass(self, x) -> float:
         return self.mass0 + float(self.c @ np.asarray(x, float))
 
     # ------------------------------------------------------------------ pair values
     def _pairs(self, x):
-        return _pair_values(self.p, x)[:7]
+        return pair_values(self.p, x)[:7]
 
     def evaluate(self, x, aggregate: str | None = None, ks_rho: float = 50.0,
                  per_point: bool = False) -> ConstraintSet:
         """All constraints at x (``per_point`` has no effect: one constraint per part);
-        ``aggregate="station"``: one KS envelope per station."""
+        ``aggregate="station"``: one KS envelope per station. The blocks' rows follow."""
+        cs = self._shell_rows(x, aggregate, ks_rho)
+        if not self.blocks:
+            return cs
+        return ConstraintSet.concatenate([cs] + [b.evaluate(x, aggregate, ks_rho)
+                                                 for b in self.blocks])
+
+    def _shell_rows(self, x, aggregate, ks_rho) -> ConstraintSet:
         grp, g, it, dt, ia, da, row = self._pairs(x)
         keep = grp >= 0
         grp, g, it, dt, ia, da, row = (a[keep] for a in (grp, g, it, dt, ia, da, row))
@@ -111,8 +146,17 @@ class ShellSizingProblem:
         keys = [self.keys[i] for i in gid]
         cases = tuple(self.cases[i][row[f]] for i, f in zip(gid, first))
         owner = np.array([self.p_owner[i] for i in gid], int)
-        expo = np.array([1.0 if k[1] == "strength" else self.exponent_buckling
-                         for k in keys])
+        expo = np.array([self.exponent_buckling if k[1] in ("skin_buckling", "web_buckling")
+                         else 1.0 for k in keys])       # plate buckling g ∝ t⁻³, else ∝ 1/x
+        # Farrar, owned by the stringer area A: g ∝ 1/(t + A/b), the local exponent
+        # η = −g / (A ∂g/∂A) = t̄ b / A (a Newton step on ln g; 1 if A carried it all)
+        pan = np.nonzero((np.array([k[1] for k in keys]) == "panel_buckling")
+                         & (owner >= 0) & (gv > 0))[0]
+        if len(pan):
+            d_own = np.asarray(G[pan, owner[pan]]).ravel()
+            x_own = np.asarray(x, float)[owner[pan]]
+            ok = d_own < 0
+            expo[pan[ok]] = -gv[pan[ok]] / (x_own[ok] * d_own[ok])
         st, kind, part = (tuple(k[j] for k in keys) for j in range(3))
         if aggregate == "station":
             gs, Gs, sts, cs_ = [], [], [], []
@@ -129,90 +173,6 @@ class ShellSizingProblem:
                                  tuple(sts), ("ks",) * n, ("all",) * n, tuple(cs_),
                                  -np.ones(n, int), np.ones(n))
         return ConstraintSet(gv, G, st, kind, part, cases, owner, expo)
-
-
-def _pair_values(pairs: dict, x):
-    """(group, g, var_t, dg/dt, var_a, dg/dA, row, family, index in family) of every
-    element × row pair of ``pairs`` at x (see :class:`ShellSizingProblem`)."""
-    x = np.asarray(x, float)
-    out = []
-    for fam, q in pairs.items():
-        here = np.arange(len(q["row"]))
-        t = np.where(q["it"] >= 0, x[np.maximum(q["it"], 0)], 0.0)
-        A = np.where(q["ia"] >= 0, x[np.maximum(q["ia"], 0)], 0.0)
-        b = q["b"]
-        teff = t + A / b
-        if fam == _ROD:
-            s = q["S"] / teff
-            F = np.where(s >= 0, q["Ft"], q["Fc"])
-            g = np.abs(s) / F
-            dt = np.where(q["it"] >= 0, -g / teff, 0.0)
-            da = -g / (b * teff)
-            out.append((q["gs"], g, q["it"], dt, q["ia"], da, q["row"], fam + 0 * here, here))
-            continue
-        sm = np.stack([q["Nx"] / teff, q["Ny"] / t, q["Nxy"] / t], axis=-1)
-        dsm_t = np.stack([-sm[:, 0] / teff, -sm[:, 1] / t, -sm[:, 2] / t], axis=-1)
-        dsm_a = np.stack([-sm[:, 0] / (b * teff), 0 * t, 0 * t], axis=-1)
-        sb = q["Mb"] / t[:, None] ** 2
-        dsb_t = -2.0 * sb / t[:, None]
-        best = None
-        for sgn in (1.0, -1.0):
-            s = sm + sgn * sb
-            vm = von_mises(s)
-            F = np.where(s[:, 0] + s[:, 1] >= 0, q["Ft"], q["Fc"])
-            grad = np.stack([(2 * s[:, 0] - s[:, 1]), (2 * s[:, 1] - s[:, 0]),
-                             6 * s[:, 2]], axis=-1) / (2 * np.maximum(vm, 1e-300))[:, None]
-            g = vm / F
-            dt = np.einsum("ni,ni->n", grad, dsm_t + sgn * dsb_t) / F
-            da = np.einsum("ni,ni->n", grad, dsm_a) / F
-            if best is None:
-                best = [g, dt, da]
-            else:
-                take = g > best[0]
-                for k, v in enumerate((g, dt, da)):
-                    best[k] = np.where(take, v, best[k])
-        out.append((q["gs"], best[0], q["it"], best[1], q["ia"], best[2], q["row"],
-                    fam + 0 * here, here))
-        D = q["Dp"]
-        if fam == _SKIN:
-            sx, tau = sm[:, 0], sm[:, 2]
-            scr = q["kc"] * D * (t / b) ** 2
-            tcr = q["ks"] * D * (t / b) ** 2
-            Rc = np.maximum(-sx, 0.0) / scr
-            Rs = (tau / tcr) ** 2
-            g = Rc + Rs
-            dt = Rc * (-1.0 / teff - 2.0 / t) - 6.0 * Rs / t
-            da = Rc * (-1.0 / (b * teff))
-            out.append((q["gb"], g, q["it"], dt, q["ia"], da, q["row"], fam + 0 * here, here))
-        else:
-            tcr = q["ks"] * D * (t / q["bw"]) ** 2
-            g = np.abs(sm[:, 2]) / tcr
-            out.append((q["gb"], g, q["it"], -3.0 * g / t, q["ia"], 0 * g, q["row"],
-                        fam + 0 * here, here))
-    return [np.concatenate(z) for z in zip(*out)]
-
-
-def _prune(pairs: dict, x, keep_rows: int) -> dict:
-    """Keep, per element and constraint, the ``keep_rows`` load rows with the largest
-    ratios at x (the governing rows; the rest cannot govern unless the sizing changes the
-    stress components' proportions)."""
-    grp, g, *_, fam, idx = _pair_values(pairs, x)
-    el = np.empty(len(g), int)
-    for f, q in pairs.items():
-        m = fam == f
-        el[m] = q["el"][idx[m]]
-    order = np.lexsort((-g, el, fam, grp))
-    key = np.stack([grp, fam, el], axis=1)[order]
-    new = np.r_[True, np.any(np.diff(key, axis=0) != 0, axis=1)]
-    start = np.maximum.accumulate(np.where(new, np.arange(len(order)), 0))
-    rank = np.arange(len(order)) - start
-    sel = order[(rank < keep_rows) & (grp[order] >= 0)]
-    out = {}
-    for f, q in pairs.items():
-        mask = np.zeros(len(q["row"]), bool)
-        mask[idx[sel][fam[sel] == f]] = True
-        out[f] = {k: v[mask] for k, v in q.items()}
-    return out
 
 
 def shell_sizing_problem(model, task, opts):
@@ -232,7 +192,7 @@ def shell_sizing_problem(model, task, opts):
     crit = task.critical
     col = {nm: j for j, nm in enumerate(crit.station_names)}
     keys, key_index, cases_of, owners = [], {}, [], []
-    fam = {_SKIN: [], _WEB: [], _ROD: []}
+    fam = {_SKIN: [], _WEB: [], _ROD: [], _PANEL: []}
     c_mass = np.zeros(n)
     station_names = []
     free = np.zeros(n, bool)
@@ -286,8 +246,8 @@ def shell_sizing_problem(model, task, opts):
         bays = sorted(bay_loads)
         # the cut loads enter at the tip LRA node (moment transferred), far from the bays
         # they size (St-Venant): six unit solutions serve every bay
-        Pu = np.zeros((6 * K, 6))
-        Pu[6 * (K - 1):, :] = np.eye(6)
+        Pu = np.zeros((se.K_red.shape[0], 6))   # station nodes first, then retained/pylon nodes
+        Pu[6 * (K - 1):6 * K, :] = np.eye(6)
         u_a = static(se.K_red, Pu, spc=np.arange(6))
         U = se.full_displacements(u_a).reshape(-1, 6, 6)                 # (nodes, 6, 6)
         x_tip = se.lra_xyz[K - 1]
@@ -301,7 +261,9 @@ def shell_sizing_problem(model, task, opts):
         ebs = model.options.elements_between_stringers
         for bay in bays:
             Uj = U
-            qsel = np.nonzero((m.quad_bay == bay) & (m.quad_group != GROUPS.index("rib")))[0]
+            rib = m.quad_group == GROUPS.index("rib")
+            # the bay's skins and spar webs, and the rib at its outboard station
+            qsel = np.nonzero(np.where(rib, m.quad_bay == bay + 1, m.quad_bay == bay))[0]
             bsel = np.nonzero(m.beam_bay == bay)[0]
             free[sh.quad_var[qsel]] = True
             free[sh.beam_var[bsel]] = True
@@ -322,11 +284,16 @@ def shell_sizing_problem(model, task, opts):
             t0 = x[sh.quad_var[qsel]]
             chord = np.linalg.norm(xq[:, 3] - xq[:, 0], axis=1)
             spanl = np.linalg.norm(xq[:, 1] - xq[:, 0], axis=1)
-            a_rib = spanl * model.options.span_elements
-            # the stringer lines bounding each skin quad's cell → its stringer variable
             is_skin = grpq <= 1
-            cover = np.where(grpq == 0, "a_upper", "a_lower")
+            is_rib = grpq == GROUPS.index("rib")
             part = m.quad_part[qsel]
+            # rib pitch of skins and spar webs; rib webs: the cell width between the spars
+            # (rib quads: edge 0→1 chordwise, 0→3 over the height)
+            n_cw = (m.stringer_count + 1) * ebs
+            a_rib = np.where(is_rib, spanl * n_cw[np.where(is_rib, part, 0)],
+                             spanl * model.options.span_elements)
+            # the stringer lines bounding each skin quad's cell → its stringer variable
+            cover = np.where(grpq == 0, "a_upper", "a_lower")
             ia = np.where(is_skin, np.array([sh.var(cv, bay, p if sk else 0)
                                              for cv, p, sk in zip(cover, part, is_skin)]
                                             if len(cover) else np.zeros(0, int)), -1)
@@ -356,7 +323,8 @@ def shell_sizing_problem(model, task, opts):
                 for e in range(len(qsel)):
                     g_ = grpq[e]
                     prt = (f"upper_skin/b{part[e]}" if g_ == 0 else f"lower_skin/b{part[e]}"
-                           if g_ == 1 else f"spar{part[e]}/web")
+                           if g_ == 1 else f"rib/s{bay + 1:02d}" if is_rib[e]
+                           else f"spar{part[e]}/web")
                     kind_b = "skin_buckling" if g_ <= 1 else "web_buckling"
                     gidx[e] = (group("strength", prt, sh.quad_var[qsel[e]])
                                if "strength" in kinds else -1,
@@ -427,7 +395,11 @@ def shell_sizing_problem(model, task, opts):
                     "Fc": rep([allow[p].compression for p in mat_b]),
                     "row": np.tile(np.arange(R_), len(bsel)),
                     "el": np.repeat(np.arange(len(bsel)), R_)}
-                for f, d in _prune(loc, x, KEEP_ROWS).items():
+                if "panel_buckling" in kinds:
+                    loc[_PANEL] = panel_pairs(sh, qsel, grpq, part, is_skin & (ia >= 0), ia, b,
+                                          a_rib, area[qsel], t0, sm[..., 0], bsel, is_str,
+                                          sig, A0b, Lb, mat, opts, group)
+                for f, d in prune(loc, x, KEEP_ROWS).items():
                     fam[f].append(d)
                 station_names.append(name)
     if not keys:
@@ -437,14 +409,55 @@ def shell_sizing_problem(model, task, opts):
     for fid, parts in fam.items():
         if parts:
             pairs[fid] = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    comp = _component_mass(model, task, geo, keep, shells, c_mass)
+    fus = _fuselage(task, opts, geo, keep, n)
+    if fus is not None:
+        free[fus.index] = True
     free &= task.sizing.upper > task.sizing.lower
-    m_tot = float(task.fe.structural_mass)
-    comp = {}
-    shell_comp = {geo.surfaces[sh.surface].component for sh in shells}
-    for name, mass in task.fe.component_mass.items():
-        cv = c_mass if name in shell_comp else np.zeros(n)
-        comp[name] = (cv, float(mass) - float(cv @ x))
-    prob = ShellSizingProblem(pairs, keys, cases_of, c_mass, m_tot - float(c_mass @ x),
-                              dict.fromkeys(station_names), opts.exponent_buckling)
+    c_tot = sum(c for c, _ in comp.values())
+    prob = ShellSizingProblem(pairs, keys, cases_of, c_tot,
+                              float(task.fe.structural_mass) - float(c_tot @ x),
+                              dict.fromkeys(station_names), opts.exponent_buckling,
+                              () if fus is None else (fus,))
     prob.p_owner = np.array(owners, int)
     return prob, free, comp
+
+
+
+def _component_mass(model, task, geo, keep, shells, c_shell) -> dict:
+    """{component: (c (n,), m0)} with the mass linear in x: the shell surfaces' elements
+    (``c_shell``: ρ t A of the quads, ρ A ℓ of the beams, both sides) and the box-beam
+    elements of the other components (the box-beam element mass jacobian, its variables
+    at their place in the shell state)."""
+    aircraft = task.aircraft
+    x = np.asarray(task.sizing.values, float)
+    n = len(x)
+    _, _, bb_state, _ = model._split(aircraft, task.sizing)
+    J = model.beam.element_jacobian(aircraft, bb_state)["mass"]
+    length = np.linalg.norm(geo.xyz_g[geo.conn[:, 1]] - geo.xyz_g[geo.conn[:, 0]], axis=1)
+    shell_comp = {geo.surfaces[sh.surface].component for sh in shells}
+    comp = {}
+    for name, mass in task.fe.component_mass.items():
+        if name in shell_comp:
+            cv = c_shell
+        else:
+            sel = np.array([c == name for c in geo.comp_e], float) * length
+            cv = np.zeros(n)
+            cv[:len(keep)] = np.asarray(J.T @ sel).ravel()[keep]
+        comp[name] = (cv, float(mass) - float(cv @ x))
+    return comp
+
+
+def _fuselage(task, opts, geo, keep, n):
+    """The box-beam sizer's fuselage block (:func:`loadsfw.plugins.sizing.boxbeam.
+    fuselage_block`) over the shell state's fuselage variables (the box-beam ones, kept
+    at their place), or None (option ``fuselage`` off, no fuselage or no loads)."""
+    if geo.fuselage is None or not getattr(opts, "fuselage", False):
+        return None
+    at = {int(j): i for i, j in enumerate(keep)}
+    f_index = np.full(len(geo.fuselage.nodes), -1)
+    for lab, i, sl in geo.layout.slices:
+        if lab == "fuselage" and int(sl.start) in at:
+            f_index[i] = at[int(sl.start)]
+    return fuselage_block(task, opts, geo.fuselage.nodes, geo.fuselage.polygons, f_index,
+                          geo.fuselage_material, n)

@@ -21,7 +21,9 @@ from __future__ import annotations
 import numpy as np
 
 from loadsfw.errors import InputError
-from loadsfw.sizing import Allowables, BoxSizingProblem, StationBox
+from loadsfw.sizing import (Allowables, BoxSizingProblem, FuselageParameters, FuselageStation,
+                            FuselageStations, StationBox)
+from loadsfw.sizing.fuselage import KINDS as FUSELAGE_KINDS
 
 PARTS = ("skin_upper", "skin_lower", "web", "stringer", "cap")
 
@@ -46,6 +48,73 @@ def _rib_pitch(surf, default: float) -> float:
     d = np.diff(np.sort(surf.ribs[:, 0]))
     d = d[d > 1e-6]
     return float(np.median(d) * length) if len(d) else default
+
+
+def fuselage_parameters(opts) -> FuselageParameters:
+    """The fuselage sizing parameters of the sizer options (``fuselage_*``, ``k_c``,
+    ``ultimate_factor``, the fuselage kinds among ``constraints``)."""
+    return FuselageParameters(
+        pressure=opts.fuselage_pressure, pressure_factor=opts.fuselage_pressure_factor,
+        ultimate_factor=opts.ultimate_factor, frame_pitch=opts.fuselage_frame_pitch,
+        stringer_pitch=opts.fuselage_stringer_pitch,
+        stringer_ratio=opts.fuselage_stringer_ratio, k_c=opts.k_c,
+        curvature_compression=opts.fuselage_curvature_compression,
+        curvature_shear=opts.fuselage_curvature_shear,
+        kinds=tuple(k for k in opts.constraints if k in FUSELAGE_KINDS),
+        place="sizing.options", key_prefix="fuselage_")
+
+
+def fuselage_block(task, opts, nodes, polygons, index, material, n: int):
+    """The :class:`~loadsfw.sizing.FuselageStations` of the fuselage monitoring stations
+    of ``task`` (None when ``opts.fuselage`` is off or no station has loads).
+
+    Parameters
+    ----------
+    nodes : (k, 3) m -- the fuselage's LRA nodes (aircraft axes).
+    polygons : k × (m, 2) m -- each node's shell wall line, aircraft (y, z) offsets from it.
+    index : (k,) int -- each node's thickness variable in x (−1: not sized).
+    material : Material of the shell; n : length of x.
+
+    A station on the LRA edge p → c sizes the node p (matched by position); its ultimate
+    cut loads (cut frame, about p) are used in the cut frame; nodes between the
+    ``fuselage_pressurised`` fractions of the fuselage length are pressurised.
+    """
+    if not opts.fuselage or nodes is None or len(nodes) == 0:
+        return None
+    nodes = np.asarray(nodes, float)
+    crit = task.critical
+    col = {nm: j for j, nm in enumerate(crit.station_names)}
+    labels = tuple(crit.case_names)
+    key = {tuple(np.round(p, 6)): i for i, p in enumerate(nodes)}
+    x0, x1 = float(nodes[:, 0].min()), float(nodes[:, 0].max())
+    lo, hi = opts.fuselage_pressurised
+    allow = _allowables(task.aircraft, material, opts)
+    out = []
+    for st in task.stations:
+        if st.component != "fuselage" or st.name not in col:
+            continue
+        i = key.get(tuple(np.round(st.origin, 6)))
+        if i is None or int(index[i]) < 0:
+            continue
+        ultimate = opts.ultimate_factor * crit.values[:, col[st.name], :]
+        ok = np.all(np.isfinite(ultimate), axis=1)
+        if not ok.any():
+            continue
+        R = st.axes                  # the analysis frame is the (right-handed) cut frame
+        L = ultimate[ok]
+        F_ac, M_ac = L[:, :3] @ R, L[:, 3:] @ R
+        M_X = M_ac - np.cross(nodes[i] - st.origin, F_ac)
+        loads = np.hstack([F_ac @ R.T, M_X @ R.T])
+        poly = np.asarray(polygons[i], float)
+        sec = np.column_stack([np.zeros(len(poly)), poly]) @ R[1:].T
+        frac = (nodes[i, 0] - x0) / (x1 - x0) if x1 > x0 else 0.0
+        out.append(FuselageStation(
+            st.name, sec, int(index[i]), loads,
+            tuple(lab for lab, o in zip(labels, ok) if o), material, allow.tension,
+            allow.compression, allow.nu, bool(lo - 1e-9 <= frac <= hi + 1e-9)))
+    if not out:
+        return None
+    return FuselageStations(out, n, fuselage_parameters(opts))
 
 
 def box_beam_problem(task, opts):
@@ -122,7 +191,15 @@ def box_beam_problem(task, opts):
             tuple(lab for lab, o in zip(labels, ok) if o), allow,
             np.asarray(surf.pitch[i], float), rp,
             opts.web_stiffener_pitch if opts.web_stiffener_pitch > 0 else rp))
-    if not stations:
+    fus = None
+    if geo.fuselage is not None:
+        f_index = np.full(len(geo.fuselage.nodes), -1)
+        for lab, i, sl in lay.slices:
+            if lab == "fuselage":
+                f_index[i] = sl.start
+        fus = fuselage_block(task, opts, geo.fuselage.nodes, geo.fuselage.polygons, f_index,
+                             geo.fuselage_material, len(x))
+    if not stations and fus is None:
         raise InputError("sizing: no monitoring station of a lifting surface has critical "
                          "loads (stations and the box-beam model do not match)")
     # mass: linear in x over the elements (both sides), plus what does not depend on x
@@ -139,9 +216,12 @@ def box_beam_problem(task, opts):
     kinds = tuple(opts.constraints)
     prob = BoxSizingProblem(stations, ctot, m0, kinds=kinds, n_points=opts.points_per_wall,
                             k_c=opts.k_c, farrar=opts.farrar_efficiency,
-                            exponent_buckling=opts.exponent_buckling)
+                            exponent_buckling=opts.exponent_buckling,
+                            blocks=() if fus is None else (fus,))
     free = np.zeros(len(x), bool)
     for s in stations:
         free[s.index[s.index >= 0]] = True
+    if fus is not None:
+        free[fus.index] = True
     free &= task.sizing.upper > task.sizing.lower
     return prob, free, comp

@@ -2,10 +2,13 @@
 
 Both receive the critical cut loads (limit) of the selection, apply the ultimate factor
 (1.5, §25.303), build the constraint set of every lifting-surface station
-(:mod:`loadsfw.plugins.sizing.boxbeam`, :mod:`loadsfw.sizing.constraints`) and return the
+(:mod:`loadsfw.plugins.sizing.boxbeam`, :mod:`loadsfw.sizing.constraints`) and of every
+fuselage station (shell strength and curved-panel buckling with the §25.365 pressure
+cases, :mod:`loadsfw.sizing.fuselage`; option ``fuselage``) and return the
 new sizing with every constraint value (``value`` the ratio, ``limit`` 1) and the
 active set. Aeroelastic constraints come from the ``aeroelastic`` option
-(:mod:`loadsfw.plugins.sizing.aeroelastic`: aileron effectiveness, divergence) or are
+(:mod:`loadsfw.plugins.sizing.aeroelastic`: aileron effectiveness, divergence, flutter
+speed) or are
 added with :meth:`add_constraint` (any :class:`loadsfw.sizing.AeroelasticConstraint`);
 the SQP honours them, the fully-stressed update reports them (they own no variable).
 The sizing problem comes from ``structure.sizing_problem(task, options)`` when the
@@ -22,11 +25,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from loadsfw.contracts import Constraint, Sizer, SizingResult
-from loadsfw.errors import MissingCapability
+from loadsfw.errors import InputError
 from loadsfw.sizing import KINDS, SQPOptions, fully_stressed, sqp
 
 from .aeroelastic import AeroelasticBuilder, parse
-from .boxbeam import box_beam_problem
+from .boxbeam import box_beam_problem, fuselage_parameters
 
 
 def sizing_problem(task, options):
@@ -72,14 +75,42 @@ class CommonOptions:
     active_tol: float = _doc("a constraint is active when g ≥ 1 − active_tol", default=1e-3)
     aeroelastic: dict[str, Any] = _doc(
         "aeroelastic constraints: {aileron_effectiveness: {min, control, speed, points, "
-        "controls}, divergence: {margin, speed, points}} (docs/sizing.md)",
+        "controls}, divergence: {margin, speed, points}, flutter: {margin, speed, points, "
+        "mass_cases, n_modes, ...}} (docs/sizing.md)",
         default_factory=dict)
+    fuselage: bool = _doc("size the fuselage shell thickness (strength, curved-panel "
+                          "buckling, §25.365 pressure; docs/sizing.md)", default=True)
+    fuselage_pressure: float = _doc("maximum cabin pressure differential (relief valve, "
+                                    "limit) [Pa]; 59.3 kPa = 8.6 psi", default=59.3e3,
+                                    meta={"min": 0.0})
+    fuselage_pressure_factor: float = _doc("§25.365(d) factor of the pressure-alone case "
+                                           "(1.33 to 45 000 ft, 1.67 above)", default=1.33,
+                                           meta={"min": 1.0})
+    fuselage_pressurised: tuple[float, ...] = _doc(
+        "pressurised part of the fuselage: (start, end) as fractions of its length "
+        "(radome ahead, tail cone behind the aft pressure bulkhead)", default=(0.05, 0.8))
+    fuselage_frame_pitch: float = _doc("frame pitch of the fuselage skin panels [m]",
+                                       default=0.53, meta={"gt": 0.0})
+    fuselage_stringer_pitch: float = _doc("stringer pitch of the fuselage skin panels [m]",
+                                          default=0.2, meta={"gt": 0.0})
+    fuselage_stringer_ratio: float = _doc("stringer area / (pitch × skin thickness): the "
+                                          "equivalent shell is t_skin (1 + ratio)",
+                                          default=0.5, meta={"min": 0.0})
+    fuselage_curvature_compression: float = _doc(
+        "C_c of the curved-panel compression buckling term C_c E t/r", default=0.3,
+        meta={"min": 0.0})
+    fuselage_curvature_shear: float = _doc(
+        "C_s of the curved-panel shear buckling term C_s E t/r", default=0.1,
+        meta={"min": 0.0})
 
     def __post_init__(self) -> None:
-        try:                      # bad aeroelastic options fail at config validation
-            parse(self.aeroelastic)
-        except MissingCapability:  # planned, not implemented: the run stops at the sizer
-            pass
+        parse(self.aeroelastic)   # bad aeroelastic options fail at config validation
+        pr = tuple(self.fuselage_pressurised)
+        if len(pr) != 2 or not all(np.isfinite(pr)) or not 0.0 <= pr[0] <= pr[1] <= 1.0:
+            raise InputError(f"fuselage_pressurised must be (start, end) with 0 ≤ start ≤ "
+                             f"end ≤ 1 (fractions of the fuselage length), got {pr!r}",
+                             place="sizing.options.fuselage_pressurised")
+        fuselage_parameters(self)     # bad fuselage values fail here, naming the key
 
 
 @dataclasses.dataclass(frozen=True)
@@ -178,7 +209,9 @@ class _BoxSizer(Sizer):
                      "n_active": int(sum(c.active for c in cons)),
                      "max_ratio": float(np.max(cs.g, initial=0.0)),
                      "active_set": ";".join(c.name for c in cons if c.active),
-                     "n_stations": len(prob.stations)})
+                     "n_stations": len(prob.stations),
+                     "n_fuselage_stations": sum(len(getattr(b, "stations", ()))
+                                                for b in getattr(prob, "blocks", ()))})
         for k, m in masses.items():
             info[f"mass_{k}"] = m
         return SizingResult(new, cons, info)

@@ -86,10 +86,14 @@ def beam_spline(points: np.ndarray, xyz: np.ndarray, parent: np.ndarray,
 def surface_components(surfaces: tuple[str, ...], components: tuple[str, ...],
                        mapping: Mapping[str, str] | None = None) -> dict[str, np.ndarray]:
     """Which LRA nodes each aerodynamic surface may attach to: ``mapping`` surface →
-    LRA component name; unmapped surfaces may use every node, except the fuselage panel
-    planes (``fuselage``, ``fuselage_h``), which attach to the ``fuselage`` component when
-    the LRA has one."""
+    LRA component name; unmapped surfaces may use every node of a load-carrying component
+    (not the ``pylon`` engine nodes and not the extra ``*_retained`` a-set nodes of the
+    shell wing box, which are structural attachments, not points of the lifting line),
+    except the fuselage panel planes (``fuselage``, ``fuselage_h``), which attach to the
+    ``fuselage`` component when the LRA has one."""
     comp = np.array(components)
+    carrier = np.array([not (c == "pylon" or c.endswith("_retained")) for c in components],
+                       bool)
     out = {}
     mapping = dict(mapping or {})
     if "fuselage" in comp:     # the fuselage planes load the fuselage beam, not a wing
@@ -97,7 +101,7 @@ def surface_components(surfaces: tuple[str, ...], components: tuple[str, ...],
             mapping.setdefault(s, "fuselage")
     for s in dict.fromkeys(surfaces):
         target = mapping.get(s)
-        out[s] = np.ones(len(comp), bool) if target is None else comp == target
+        out[s] = carrier.copy() if target is None else comp == target
         if target is not None and not out[s].any():
             raise ValueError(f"spline: surface {s!r} maps to LRA component {target!r}, "
                              f"which has no nodes; components: {sorted(set(components))}")

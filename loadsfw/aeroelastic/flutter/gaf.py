@@ -125,3 +125,32 @@ class GafInterpolator:
         if np.any(tiny):                                            # k → 0: dQ^I/dk
             im_over_k[tiny] = self._inside(k[tiny], deriv=1)[:, 1]
         return re, im_over_k
+
+    def derivative(self, k) -> tuple[np.ndarray, np.ndarray]:
+        """``(dQ^R/dk, d(Q^I/k)/dk)`` for 1-D ``k``, each (len(k), n, n): the exact
+        derivatives of :meth:`real_and_imag_over_k` (the interpolant's derivative inside
+        the table, the end slope above it, 0 where the values are held below a table
+        that starts above 0, the second derivative of Q^I where Q^I/k is taken as
+        dQ^I/dk below ``k_floor``). Used by the flutter-speed sensitivities
+        (:mod:`loadsfw.sizing.aeroelastic_flutter`)."""
+        k = np.atleast_1d(np.asarray(k, float))
+        kc = np.clip(k, self.k_min, self.k_max)
+        val = self._parts(k)
+        slope = self._inside(kc, deriv=1)
+        above = k > self.k_max
+        if np.any(above):
+            slope[above] = self._slope_end
+        d_re, d_im = slope[:, 0], slope[:, 1]
+        safe = np.where(k > 0.0, k, 1.0)[:, None, None]
+        d_im_over_k = d_im / safe - val[:, 1] / safe ** 2
+        low = k < self.k_min
+        if np.any(low) and self.k_min > 0.0:
+            d_re[low] = 0.0
+            d_im_over_k[low] = 0.0
+        tiny = (k < self.k_floor) & ~low
+        if np.any(tiny):
+            if self.kind == "cubic":
+                d_im_over_k[tiny] = self._spl(k[tiny], 2)[:, 1]
+            else:
+                d_im_over_k[tiny] = 0.0
+        return d_re, d_im_over_k
