@@ -23,21 +23,29 @@ TABLE = "loop_iterations"
 PHASES = ("rigid-estimate", "flexible")
 
 
-def declare(metadata: sa.MetaData) -> sa.Table:
-    """The table on ``metadata`` (idempotent)."""
-    if TABLE in metadata.tables:
-        return metadata.tables[TABLE]
+def iteration_table(metadata: sa.MetaData, name: str, *columns: sa.Column) -> sa.Table:
+    """A pipeline table with one row per (run, iteration) — ``id``, ``run_id`` (cascading
+    with its run), ``iteration`` and ``columns`` — on ``metadata`` (idempotent)."""
+    if name in metadata.tables:
+        return metadata.tables[name]
     return sa.Table(
-        TABLE, metadata,
+        name, metadata,
         sa.Column("id", sa.Integer, primary_key=True),
         sa.Column("run_id", sa.Integer, sa.ForeignKey("runs.id", ondelete="CASCADE"),
                   nullable=False),
         sa.Column("iteration", sa.Integer, nullable=False),
+        *columns,
+        sa.UniqueConstraint("run_id", "iteration", name=f"uq_{name}_run_iteration"))
+
+
+def declare(metadata: sa.MetaData) -> sa.Table:
+    """The table on ``metadata`` (idempotent)."""
+    return iteration_table(
+        metadata, TABLE,
         sa.Column("phase", sa.String(20), nullable=False),
         sa.Column("phase_converged", sa.Boolean, nullable=False, default=False),
         sa.Column("stage_times", sa.JSON),
-        sa.Column("aic_new", sa.Integer),
-        sa.UniqueConstraint("run_id", "iteration", name="uq_loop_iterations_run_iteration"))
+        sa.Column("aic_new", sa.Integer))
 
 
 @dataclasses.dataclass(frozen=True)

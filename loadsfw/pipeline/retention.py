@@ -39,6 +39,8 @@ from pathlib import Path
 
 import sqlalchemy as sa
 
+from .records import iteration_table
+
 TABLE = "array_retention"
 POLICIES = ("all", "final", "critical")
 log = logging.getLogger("loadsfw.pipeline.retention")
@@ -46,21 +48,14 @@ log = logging.getLogger("loadsfw.pipeline.retention")
 
 def declare(metadata: sa.MetaData) -> sa.Table:
     """The table on ``metadata`` (idempotent)."""
-    if TABLE in metadata.tables:
-        return metadata.tables[TABLE]
-    return sa.Table(
-        TABLE, metadata,
-        sa.Column("id", sa.Integer, primary_key=True),
-        sa.Column("run_id", sa.Integer, sa.ForeignKey("runs.id", ondelete="CASCADE"),
-                  nullable=False),
-        sa.Column("iteration", sa.Integer, nullable=False),
+    return iteration_table(
+        metadata, TABLE,
         sa.Column("policy", sa.String(20), nullable=False),
         sa.Column("state", sa.String(20), nullable=False),
         sa.Column("cases", sa.JSON),
         sa.Column("files_rewritten", sa.Integer),
         sa.Column("files_removed", sa.Integer),
-        sa.Column("bytes_freed", sa.BigInteger),
-        sa.UniqueConstraint("run_id", "iteration", name="uq_array_retention_run_iteration"))
+        sa.Column("bytes_freed", sa.BigInteger))
 
 
 @dataclasses.dataclass(frozen=True)
