@@ -82,13 +82,7 @@ class ArrayStore:
                 for name, value in arrays.items():
                     _write_one(f, str(name), value)
                 f.flush()
-            fd = os.open(temp, os.O_RDONLY)
-            try:
-                os.fsync(fd)
-            finally:
-                os.close(fd)
-            os.replace(temp, target)
-            _fsync_dir(target.parent)
+            commit_file(temp, target)
         except BaseException:
             temp.unlink(missing_ok=True)
             raise
@@ -182,6 +176,19 @@ def _alive(pid: int) -> bool:
     except PermissionError:
         return True
     return True
+
+
+def commit_file(temp: Path, target: Path) -> None:
+    """Put the finished file ``temp`` in place of ``target`` durably: fsync its data, rename
+    it over ``target`` (atomic on POSIX) and fsync the folder, so a crash leaves the old
+    file or the new one, never a torn one."""
+    fd = os.open(temp, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+    os.replace(temp, target)
+    _fsync_dir(target.parent)
 
 
 def _fsync_dir(folder: Path) -> None:

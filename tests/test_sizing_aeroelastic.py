@@ -167,13 +167,8 @@ def test_effectiveness_constraint_is_active_in_a_small_optimisation(d150):
     free = np.array([n.startswith("wing/") and "_skin/" in n and int(n[-2:]) >= 13
                      for n in s.names])
     x0 = np.asarray(s.values, float)
-    geo = st.structure.geometry(st.aircraft)
-    J = st.structure.element_jacobian(st.aircraft, s)["mass"]
-    length = np.linalg.norm(geo.xyz_g[geo.conn[:, 1]] - geo.xyz_g[geo.conn[:, 0]], axis=1)
-    cvec = np.asarray(J.T @ length).ravel()
-
-    def evaluate(x):
-        return np.array([c.value(x)]), sp.csr_array(c.gradient(x)[None, :])
+    cvec = structural_mass_vector(st.structure, st.aircraft, s)
+    evaluate = single_constraint(c)
 
     assert c.effectiveness(x0)[0] < 0.53                  # violated at the start
     r = sqp(cvec, evaluate, x0, s.lower, s.upper,
@@ -233,3 +228,19 @@ def test_clearance_points_come_from_the_far25_flutter_cases_or_fail_clearly():
     with pytest.raises(InputError, match="design dive speed"):
         points_of(spec, [NS(kind="trim", altitude=0.0, parameters={})],
                   "aileron_effectiveness")
+
+
+def structural_mass_vector(structure, aircraft, sizing) -> np.ndarray:
+    """c (n,): the box-beam structural mass is ``c · x`` + const (element mass per length
+    derivatives times the element lengths)."""
+    geo = structure.geometry(aircraft)
+    J = structure.element_jacobian(aircraft, sizing)["mass"]
+    length = np.linalg.norm(geo.xyz_g[geo.conn[:, 1]] - geo.xyz_g[geo.conn[:, 0]], axis=1)
+    return np.asarray(J.T @ length).ravel()
+
+
+def single_constraint(c):
+    """The SQP's ``evaluate(x) → (g (1,), G (1, n))`` of one aeroelastic constraint."""
+    def evaluate(x):
+        return np.array([c.value(x)]), sp.csr_array(c.gradient(x)[None, :])
+    return evaluate

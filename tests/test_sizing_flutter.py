@@ -27,7 +27,8 @@ import scipy.sparse as sp
 
 from loadsfw.contracts import LoadCase, SizingInput
 from loadsfw.errors import InputError, MissingCapability
-from test_sizing_aeroelastic import check_forms
+from test_sizing_aeroelastic import (check_forms, single_constraint,
+                                     structural_mass_vector)
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "configs" / "d150_ci.yaml"
@@ -226,13 +227,8 @@ def test_sqp_sizing_step_lifts_the_flutter_speed_to_the_clearance(soft):
     s = task.sizing
     free = np.array([n.startswith("wing/") and "_skin/" in n and int(n[-2:]) >= 10
                      for n in s.names])
-    geo = st.structure.geometry(st.aircraft)
-    J = st.structure.element_jacobian(st.aircraft, s)["mass"]
-    length = np.linalg.norm(geo.xyz_g[geo.conn[:, 1]] - geo.xyz_g[geo.conn[:, 0]], axis=1)
-    cvec = np.asarray(J.T @ length).ravel()
-
-    def evaluate(x):
-        return np.array([c.value(x)]), sp.csr_array(c.gradient(x)[None, :])
+    cvec = structural_mass_vector(st.structure, st.aircraft, s)
+    evaluate = single_constraint(c)
 
     v0 = c.speed(x0)
     assert c.value(x0) > 1.03

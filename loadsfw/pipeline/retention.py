@@ -191,7 +191,7 @@ def _rewrite(path: Path, keep: list[str]) -> None:
     """``path`` with only the top-level groups ``keep`` (and the root attributes), via a
     temporary file renamed over it (the ``.tmp-<pid>`` naming of the array store)."""
     import h5py
-    from loadsfw.db.arrays import _fsync_dir
+    from loadsfw.db.arrays import commit_file
     temp = path.with_name(f"{path.name}.tmp-{os.getpid()}")
     try:
         with h5py.File(path, "r") as src, h5py.File(temp, "w") as dst:
@@ -201,13 +201,7 @@ def _rewrite(path: Path, keep: list[str]) -> None:
             for key in sorted(keep):
                 if key in src:
                     src.copy(src[key], dst, name=key)
-        fd = os.open(temp, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.replace(temp, path)
-        _fsync_dir(path.parent)
+        commit_file(temp, path)
     except BaseException:
         temp.unlink(missing_ok=True)
         raise
