@@ -14,6 +14,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from loadsfw.fe.solve import modal
+
 from .coupling import Coupling, downwash_parts
 
 
@@ -30,3 +32,16 @@ def generalized_aero_forces(coupling: Coupling, q_jj_of_k: np.ndarray,
         kw = 2.0 * float(k) / float(c_ref)
         out[i] = F_h @ (q_jj_of_k[i] @ (W0p - 1j * kw * Hp))
     return out
+
+
+def flutter_basis(K_aa, M_aa, spc, n_modes: int, include_rigid: bool = False):
+    """(Φ (n_a, n_h), ω² (n_h,), rigid (n_h,) bool) of a flutter analysis: the lowest
+    ``n_modes`` elastic modes of ``K φ = ω² M φ`` (``spc`` the constrained a-set DoF, may
+    be empty), preceded by the rigid-body ones when ``include_rigid`` — the basis of the
+    stability plugin's flutter solver and of the flutter sizing constraint."""
+    spc = np.asarray(spc if spc is not None else (), int).reshape(-1)
+    m = modal(K_aa, M_aa, n_modes + 6, spc=spc if len(spc) else None)
+    rigid = np.asarray(m.rigid)
+    keep = np.flatnonzero(np.ones(len(m.omega2), bool) if include_rigid else ~rigid)
+    keep = keep[:n_modes + (6 if include_rigid else 0)]
+    return m.phi[:, keep], m.omega2[keep], rigid[keep]

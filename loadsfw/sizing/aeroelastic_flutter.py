@@ -66,9 +66,9 @@ import scipy.sparse.linalg as spla
 from loadsfw import atmosphere as atm
 from loadsfw.aeroelastic.coupling import downwash_parts
 from loadsfw.aeroelastic.flutter import GafInterpolator, first_flutter, pk_solve
-from loadsfw.aeroelastic.modal import generalized_aero_forces
+from loadsfw.aeroelastic.modal import flutter_basis, generalized_aero_forces
 from loadsfw.errors import MissingCapability, SolutionError
-from loadsfw.fe.solve import free_dofs, modal
+from loadsfw.fe.solve import free_dofs
 
 from .aeroelastic_static import AeroPoint, StiffnessModel
 
@@ -121,13 +121,9 @@ class FlutterStructure:
             fe = self.model.fe(x)
             M = (fe.M_aa + self.M_ns).tocsr()
             spc = np.asarray(getattr(fe, "spc_a", np.zeros(0, int)), int).reshape(-1)
-            m = modal(fe.K_aa, M, o.n_modes + 6, spc=spc if len(spc) else None)
-            keep = np.ones(len(m.omega2), bool) if o.include_rigid else ~np.asarray(m.rigid)
-            n_keep = o.n_modes + (6 if o.include_rigid else 0)
-            idx = np.flatnonzero(keep)[:n_keep]
-            phi = m.phi[:, idx]
+            phi, w2, rigid = flutter_basis(fe.K_aa, M, spc, o.n_modes, o.include_rigid)
             self._m = {"fe": fe, "K": sp.csr_array(fe.K_aa), "M": M, "phi": phi,
-                       "w2": m.omega2[idx], "rigid": np.asarray(m.rigid)[idx],
+                       "w2": w2, "rigid": rigid,
                        "free": free_dofs(M.shape[0], spc if len(spc) else None)}
             self._key = key
         return self._m

@@ -29,12 +29,11 @@ from loadsfw.aeroelastic import Coupling
 from loadsfw.aeroelastic import controls as ctl
 from loadsfw.aeroelastic.derivatives import effectiveness, reversal
 from loadsfw.aeroelastic.flutter import first_flutter, pk_solve
-from loadsfw.aeroelastic.modal import generalized_aero_forces
+from loadsfw.aeroelastic.modal import flutter_basis, generalized_aero_forces
 from loadsfw.aeroelastic.static import (StaticStructure, reference_of, restrained_divergence,
                                          static_aero)
 from loadsfw.contracts import AeroelasticSystem, Response, Solver
 from loadsfw.errors import SolutionError
-from loadsfw.fe.solve import modal
 
 
 MAX_MACH = 0.98
@@ -103,11 +102,7 @@ class _Stability(Solver):
         o, fe, mc = self.options, system.fe, system.mass_case
 
         def make():
-            n_keep = o.n_modes + (6 if o.include_rigid else 0)
-            m = modal(fe.K_aa, mc.M_aa, o.n_modes + 6,
-                      spc=fe.spc_a if len(fe.spc_a) else None)
-            keep = np.ones(len(m.omega2), bool) if o.include_rigid else ~np.asarray(m.rigid)
-            return m.phi[:, keep][:, :n_keep], m.omega2[keep][:n_keep]
+            return flutter_basis(fe.K_aa, mc.M_aa, fe.spc_a, o.n_modes, o.include_rigid)[:2]
         return self._cached(("modes", id(fe), mc.name), make, keep=4)
 
     def divergence(self, system) -> tuple[float, float]:
