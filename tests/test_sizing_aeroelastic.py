@@ -126,7 +126,7 @@ def test_divergence_eigenvalue_gradient_matches_finite_differences_of_the_whole_
 def test_box_beam_stiffness_forms_match_finite_differences_of_K(d150):
     """∂(uᵀ K v)/∂x of random u, v for a skin, a web, a stringer, a cap and a fuselage
     variable (exercising EA, GJ, EI and the Timoshenko shear stiffness): ≤ 1.7e-8 rel."""
-    from loadsfw.plugins.sizing.aeroelastic import BoxBeamStiffness
+    from loadsfw.plugins.sizing.stiffness import BoxBeamStiffness
     st, task, _ = d150
     m = BoxBeamStiffness(st.structure, st.aircraft, st.sizing)
     x = np.asarray(st.sizing.values, float)

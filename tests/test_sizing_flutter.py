@@ -171,7 +171,7 @@ def test_mode_derivative_term_is_needed(soft):
 def test_box_beam_mass_forms_match_finite_differences_of_M(soft):
     """∂(uᵀ M v)/∂x of random u, v for a skin, a web, stringers, a cap, an htp skin and a
     fuselage shell (mass, CG offset, rotary and polar inertia): ≤ 1e-7 relative."""
-    from loadsfw.plugins.sizing.aeroelastic import BoxBeamStiffness
+    from loadsfw.plugins.sizing.stiffness import BoxBeamStiffness
     st, task, _, x = soft
     m = BoxBeamStiffness(st.structure, st.aircraft, task.sizing)
     rng = np.random.default_rng(1)

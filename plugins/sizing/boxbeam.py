@@ -100,11 +100,8 @@ def fuselage_block(task, opts, nodes, polygons, index, material, n: int):
         ok = np.all(np.isfinite(ultimate), axis=1)
         if not ok.any():
             continue
-        R = st.axes                  # the analysis frame is the (right-handed) cut frame
-        L = ultimate[ok]
-        F_ac, M_ac = L[:, :3] @ R, L[:, 3:] @ R
-        M_X = M_ac - np.cross(nodes[i] - st.origin, F_ac)
-        loads = np.hstack([F_ac @ R.T, M_X @ R.T])
+        R = st.axes                  # the analysis frame is the (right-handed) cut frame,
+        loads = ultimate[ok]         # about the station origin = node p (matched above)
         poly = np.asarray(polygons[i], float)
         sec = np.column_stack([np.zeros(len(poly)), poly]) @ R[1:].T
         frac = (nodes[i, 0] - x0) / (x1 - x0) if x1 > x0 else 0.0
