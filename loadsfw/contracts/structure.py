@@ -40,6 +40,15 @@ def _frozen_array(a, dtype=float) -> np.ndarray:
     return arr
 
 
+#: component-name suffix of extra a-set nodes that are not points of the LRA
+RETAINED_SUFFIX = "_retained"
+
+
+def is_retained(component: str) -> bool:
+    """Whether ``component`` holds extra retained a-set nodes (:data:`RETAINED_SUFFIX`)."""
+    return str(component).endswith(RETAINED_SUFFIX)
+
+
 @dataclasses.dataclass(frozen=True)
 class LoadsReferenceAxis:
     """The a-set nodes as a tree along which cut loads are summed.
@@ -57,13 +66,21 @@ class LoadsReferenceAxis:
     component : (n_a,) str
         The component each node belongs to (``"wing"``, ``"htp"``, ``"vtp"``,
         ``"fuselage"``, ...); a symmetric surface uses ``"wing_r"``/``"wing_l"`` or one
-        name — the structural model documents which.
+        name — the structural model documents which. A component named
+        ``<surface>_retained`` holds extra a-set nodes that are not points of the axis
+        (:data:`RETAINED_SUFFIX`; e.g. the rib-section nodes a shell wing box keeps):
+        automatic monitoring stations, aero splines and masses not given a component
+        skip them (:meth:`on_axis`).
     """
 
     node_ids: np.ndarray
     xyz: np.ndarray
     parent: np.ndarray
     component: tuple[str, ...]
+
+    def on_axis(self) -> np.ndarray:
+        """(n_a,) bool: the nodes that are points of the axis (not ``*_retained``)."""
+        return np.array([not is_retained(c) for c in self.component], bool)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "node_ids", _frozen_array(self.node_ids, int))

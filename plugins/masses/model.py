@@ -49,8 +49,8 @@ class StandardMassModel(MassModel):
 
     def _nodes(self, fe, component: str | None) -> np.ndarray:
         comp = np.array(fe.lra.component)
-        if component is None:   # any node of the aircraft's LRA, not the extra a-set nodes
-            return _carrier_nodes(fe)  # of a shell wing box (``*_retained``)
+        if component is None:   # any node of the aircraft's LRA (not extra retained nodes)
+            return _carrier_nodes(fe)
         idx = np.nonzero(comp == component)[0]
         if len(idx) == 0:
             raise InputError(f"the structural model has no component {component!r}; "
@@ -300,8 +300,6 @@ def _describe(spec, payload: float, fuel: float) -> str:
 
 
 def _carrier_nodes(fe) -> np.ndarray:
-    """The LRA nodes a mass may be lumped to when no component is named: all but the extra
-    retained a-set nodes of a shell wing box (component ``<surface>_retained``: spar-cap and
-    rib-web points, not points of the loads reference axis)."""
-    return np.array([i for i, c in enumerate(fe.lra.component)
-                     if not str(c).endswith("_retained")], int)
+    """The LRA nodes a mass may be lumped to when no component is named: the points of
+    the axis (:meth:`LoadsReferenceAxis.on_axis`)."""
+    return np.flatnonzero(fe.lra.on_axis())

@@ -25,6 +25,7 @@ import numpy as np
 
 from loadsfw.contracts import LoadsReferenceAxis, MonitoringStation
 from loadsfw.contracts.results import cut_axes
+from loadsfw.contracts.structure import is_retained
 from loadsfw.errors import InputError
 
 
@@ -74,7 +75,7 @@ def tree_stations(lra: LoadsReferenceAxis, components: tuple[str, ...] | None = 
         if p < 0:
             continue
         comp = lra.component[c]
-        if (comp.endswith("_retained") if components is None else comp not in components):
+        if (is_retained(comp) if components is None else comp not in components):
             continue
         chains = branches.setdefault(comp, [])
         for chain in chains:      # continue the chain whose last outboard node is p

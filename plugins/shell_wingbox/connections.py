@@ -36,6 +36,7 @@ import dataclasses
 import numpy as np
 import scipy.linalg as sla
 
+from loadsfw.contracts.structure import RETAINED_SUFFIX
 from loadsfw.fe.beam import BeamSections
 from loadsfw.fe.dofs import DOF_PER_NODE
 from loadsfw.fe.mpc import rbe3_coefficients
@@ -201,7 +202,7 @@ def retained_set(geo, shells, surface_nodes, root_connection: str, retained: str
             xyz.append(p)
             ids.extend(100000 * (1 + sh.surface) + (50000 if side == "l" else 0)
                        + 1 + np.arange(len(nodes)))
-            comp.extend([f"{surf.component}_retained"] * len(nodes))
+            comp.extend([surf.component + RETAINED_SUFFIX] * len(nodes))
             par.extend(np.asarray(stn)[st])
     return RetainedSet(np.vstack(xyz) if xyz else np.zeros((0, 3)), np.array(ids, int),
                        tuple(comp), np.array(par, int), g)

@@ -20,6 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from loadsfw.contracts import DOF_PER_NODE
+from loadsfw.contracts.structure import is_retained
 
 
 def _skew(v: np.ndarray) -> np.ndarray:
@@ -92,8 +93,7 @@ def surface_components(surfaces: tuple[str, ...], components: tuple[str, ...],
     except the fuselage panel planes (``fuselage``, ``fuselage_h``), which attach to the
     ``fuselage`` component when the LRA has one."""
     comp = np.array(components)
-    carrier = np.array([not (c == "pylon" or c.endswith("_retained")) for c in components],
-                       bool)
+    carrier = np.array([not (c == "pylon" or is_retained(c)) for c in components], bool)
     out = {}
     mapping = dict(mapping or {})
     if "fuselage" in comp:     # the fuselage planes load the fuselage beam, not a wing
