@@ -237,3 +237,45 @@ def test_d150_retained_caps_wing_stresses_equal_the_lra_model(d150, d150_retaine
         assert np.allclose(a, b, rtol=0, atol=1e-7 * a.max())
     assert np.allclose(res["lra+caps"][0], res["lra+caps"][1], rtol=1e-5,
                        atol=1e-6 * res["lra+caps"][0].max())
+
+
+def test_check_quads_refuses_a_bow_tie_and_passes_a_square():
+    from loadsfw.plugins.shell_wingbox.mesh import MeshError, check_quads
+    xyz = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [1, -1, 0]], float)
+    ok = np.array([[0, 1, 2, 3]])
+    check_quads(xyz, ok, np.array([0]), np.array([0]))
+    bow = np.array([[0, 1, 3, 2]])                   # crossed edges
+    with pytest.raises(MeshError, match="t_upper bay/station 7"):
+        check_quads(xyz, bow, np.array([0]), np.array([7]))
+    dart = xyz.copy()
+    dart[2] = [0.2, 0.2, 0.0]                         # a re-entrant corner (arrowhead)
+    with pytest.raises(MeshError, match="t_lower bay/station 2"):
+        check_quads(dart, ok, np.array([1]), np.array([2]))
+
+
+def test_d150_rib_sections_lie_on_the_cpacs_spar_points_and_the_mesh_is_valid():
+    # stations at the CPACS ribs: the rib sections are the iso-eta lines through the true
+    # spar points (sections perpendicular to the axis would cross where the unswept centre
+    # box meets the swept wing and fold the lower skin of bay 4: refused by check_quads)
+    import dataclasses
+    from loadsfw.plugins.beam.geometry import spars_at
+    from loadsfw.plugins.shell_wingbox.mesh import MeshError, wing_mesh
+    from loadsfw.plugins.shell_wingbox.model import ShellWingboxModel
+    from test_sizing_d150 import D150, cpacs_reader
+    ac = cpacs_reader.CpacsReader().read(D150)
+    model = ShellWingboxModel(ShellWingboxModel.Options(stations="ribs",
+                                                        stations_per_surface=30))
+    surf = model.beam.geometry(ac).surfaces[0]
+    m = wing_mesh(surf, 2, 2, 1)
+    cs = ac.wings[0].component_segments[0]
+    worst = 0.0
+    for k, e in enumerate(surf.eta):
+        xs, _ = spars_at(cs, float(e), model.options.default_spar_xsi)
+        true = cs.point(np.full(len(xs), float(e)), xs)               # (n_spars, 3)
+        nodes = m.xyz[m.spar_nodes[k][:, 0]]                         # lower-cap nodes
+        off = nodes - true[m.spar_index]
+        # the mesh point is the spar point moved along the section normal only
+        worst = max(worst, float(np.abs(np.cross(off, surf.e_normal[k])).max()))
+    assert worst < 1e-9
+    with pytest.raises(MeshError, match="bay/station 4"):
+        wing_mesh(dataclasses.replace(surf, e_iso=None), 2, 2, 1)

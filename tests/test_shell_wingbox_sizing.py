@@ -176,8 +176,18 @@ def test_fully_stressed_sizer_sizes_the_shell_regions(task):
     shell = np.array(["/r" in n and n.startswith("wing/") for n in s.names])
     fus = np.array([n.startswith("fuselage/") for n in s.names])
     assert not np.allclose(v[shell], s.values[shell])
-    # the shell wing and (the box-beam sizer's fuselage block) the fuselage are sized
-    assert np.array_equal(v[~shell & ~fus], s.values[~shell & ~fus])
+    # the shell wing and (the box-beam sizer's fuselage block) the fuselage are sized;
+    # of the other surfaces (no loads here) only the stringers move, raised to the
+    # stiffening ratio of their skins (stringer_skin_ratio, default 0.5)
+    other = ~shell & ~fus
+    strg = np.array(["_stringers/" in n for n in s.names])
+    assert np.array_equal(v[other & ~strg], s.values[other & ~strg])
+    from loadsfw.sizing.proportions import pairs_by_name
+    i_str, i_skin, b = pairs_by_name(s.names, task.structure.stringer_pitches(task.aircraft))
+    o = other[i_str]
+    assert o.sum() > 10
+    np.testing.assert_allclose(v[i_str][o], np.maximum(s.values[i_str][o],
+                                                       0.5 * b[o] * v[i_skin][o]), rtol=1e-12)
     assert np.sum(~np.isclose(v[fus], s.values[fus])) >= fus.sum() - 3
     assert np.all((v[fus] >= s.lower[fus]) & (v[fus] <= s.upper[fus]))
     assert res.info["n_fuselage_stations"] > 10
@@ -246,7 +256,9 @@ def test_sqp_sizer_agrees_with_the_fully_stressed_design(task):
     # and of 30 fully-stressed passes (another method) agree
     from loadsfw.plugins.sizing.sizers import FullyStressedSizer, SqpOsqpSizer
     r = SqpOsqpSizer(SqpOsqpSizer.Options(max_iterations=20)).size(task)
-    f = FullyStressedSizer(FullyStressedSizer.Options(inner_iterations=30)).size(task)
+    # the SQP holds one analysis: compare with the fully-stressed passes on the same one
+    f = FullyStressedSizer(FullyStressedSizer.Options(inner_iterations=30,
+                                                      reanalyses=0)).size(task)
     assert r.info["max_ratio"] < 1.0 + 1e-3 and f.info["max_ratio"] < 1.01
     assert r.info["mass_wing"] == pytest.approx(f.info["mass_wing"], rel=0.01)
     s = task.sizing

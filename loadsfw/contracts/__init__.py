@@ -10,6 +10,7 @@ from .plugin import NoOptions, Plugin
 from .results import (CUT_COMPONENTS, Constraint, CriticalCase, CutLoads, Envelope,
                       EnvelopePoint, HandOffCase, MonitoringStation, Response,
                       ResultsHandOff, SizingResult)
+from .sized import SizedHandOff, SizedRegion, SizedStructure, SizedSurface
 from .structure import DOF_PER_NODE, FEModel, LoadsReferenceAxis, SizingState
 
 __all__ = [
@@ -20,5 +21,6 @@ __all__ = [
     "MassCase", "NoOptions", "Plugin", "CUT_COMPONENTS", "Constraint", "CriticalCase",
     "CutLoads", "Envelope", "EnvelopePoint", "HandOffCase", "MonitoringStation", "Response",
     "ResultsHandOff", "SizingResult",
+    "SizedHandOff", "SizedRegion", "SizedStructure", "SizedSurface",
     "DOF_PER_NODE", "FEModel", "LoadsReferenceAxis", "SizingState",
 ]

@@ -18,7 +18,9 @@ from .aero import AeroGrid
 from .cases import CaseGroup, LoadCase
 from .masses import MassCase
 from .plugin import Plugin
+from ..errors import MissingCapability
 from .results import CutLoads, Envelope, MonitoringStation, Response, SizingResult
+from .sized import SizedStructure
 from .structure import FEModel, SizingState
 
 if TYPE_CHECKING:  # the Aircraft model lives in its own module
@@ -55,7 +57,19 @@ class AircraftReader(Plugin, abc.ABC):
 
 
 class StructuralModel(Plugin, abc.ABC):
-    """``Aircraft`` + ``SizingState`` → :class:`FEModel`."""
+    """``Aircraft`` + ``SizingState`` → :class:`FEModel`.
+
+    Optional methods the sizers look up (``getattr``; absent means "not offered"):
+
+    * ``sizing_problem(task, options) -> (problem, free, component mass vectors)``: the
+      model's own sizing problem (docs/sizing.md "Sizing problems of other structural
+      models"; the box-beam adapter otherwise); a problem that holds one analysis'
+      internal loads may offer ``reanalyse(x)`` (the fully-stressed sizer's
+      ``reanalyses``);
+    * ``stringer_pitches(aircraft) -> {stringer variable: pitch [m]}``: the cover panels
+      of the stiffening-ratio rule (sizer option ``stringer_skin_ratio``,
+      :mod:`loadsfw.sizing.proportions`); without it the rule does not apply.
+    """
 
     family = "structure"
 
@@ -66,6 +80,23 @@ class StructuralModel(Plugin, abc.ABC):
     @abc.abstractmethod
     def build(self, aircraft: Aircraft, sizing: SizingState) -> FEModel:
         """Stiffness and structural mass for the given sizing."""
+
+    def sized_structure(self, aircraft: Aircraft, sizing: SizingState) -> SizedStructure:
+        """The sized wingbox of ``sizing`` as a model-neutral :class:`SizedStructure`
+        (:mod:`loadsfw.contracts.sized`: per lifting-surface component segment, regions in
+        CS eta with the skin thickness of every bay, web thickness and cap areas of every
+        spar, stringer area per bay, the file's spar uID of each web; ``notes`` on what of
+        the sizing has no place there), which the results hand-off gives the aircraft's
+        reader to write back (:mod:`loadsfw.pipeline.handoff`). A sizing that is not this
+        model's (a variable unknown or missing) raises
+        :class:`~loadsfw.errors.InputError` naming the variable. Optional: by default
+        :class:`~loadsfw.errors.MissingCapability` (the hand-off then carries masses and
+        loads only, with this message as its note)."""
+        name = getattr(self, "name", "") or type(self).__name__
+        raise MissingCapability(f"writing the sized structure back is not implemented for "
+                                f"the structural model {name!r}: it has no "
+                                f"sized_structure(aircraft, sizing) "
+                                f"(loadsfw.contracts.StructuralModel)")
 
 
 class MassModel(Plugin, abc.ABC):

@@ -57,6 +57,10 @@ class SurfaceGeometry:
         area; the box carries it smeared as area / pitch).
     ribs : (k, 2) -- CS eta (mid of the rib line) and mass [kg] of each CPACS rib
         (ρ t × rib length × local box height), one side.
+    e_iso : (n, 3) -- the iso-eta chord line, scaled so that ``e_iso · e_chord = 1``: the
+        section point of coordinates (y, z) lies in the CPACS geometry at ``ref + y e_iso
+        + z e_normal`` (the box-beam section is its projection on the plane ⟂ the axis;
+        the shell wing box is meshed on these true points). None: ``e_chord``.
     """
 
     component: str
@@ -72,6 +76,12 @@ class SurfaceGeometry:
     sc: np.ndarray
     pitch: np.ndarray
     ribs: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 2)))
+    e_iso: np.ndarray | None = None
+
+    @property
+    def section_chord(self) -> np.ndarray:
+        """(n, 3): ``e_iso`` where known, else ``e_chord``."""
+        return self.e_chord if self.e_iso is None else self.e_iso
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -151,7 +161,9 @@ def station_etas(cs, n: int, mode: str, extra=()) -> np.ndarray:
     return np.unique(np.clip(np.concatenate([fixed, keep]), 0.0, 1.0))
 
 
-def _spars_at(cs, eta: float, default_xsi) -> np.ndarray:
+def spars_at(cs, eta: float, default_xsi) -> tuple[np.ndarray, list]:
+    """(CS xsi of the spars of ``cs`` that reach CS ``eta``, sorted front to rear; their
+    spar objects); fewer than two: ``default_xsi`` with None as the spars."""
     xs, spars = [], []
     for s in cs.spars:
         try:
@@ -223,7 +235,7 @@ def surface_geometry(aircraft, wing, component: str, opts, extra_etas=(),
     # first pass: spar xsi and the mid-box chord-face line → axis tangent
     spar_x, spar_objs, mids = [], [], []
     for e in etas:
-        xs, objs = _spars_at(cs, float(e), opts.default_spar_xsi)
+        xs, objs = spars_at(cs, float(e), opts.default_spar_xsi)
         spar_x.append(xs)
         spar_objs.append(objs)
         mids.append(cs.point(float(e), 0.5 * (xs[0] + xs[-1])))
@@ -234,7 +246,7 @@ def surface_geometry(aircraft, wing, component: str, opts, extra_etas=(),
         span_pos = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(mids, axis=0),
                                                                    axis=1))])
         V_req, M_req = bending_estimate(span_pos, lift)
-    refs, ec, en, boxes, nodes, scs, pitches = [], [], [], [], [], [], []
+    refs, ec, en, eiso, boxes, nodes, scs, pitches = [], [], [], [], [], [], [], []
     for k, e in enumerate(etas):
         e = float(e)
         xs, objs = spar_x[k], spar_objs[k]
@@ -313,7 +325,8 @@ def surface_geometry(aircraft, wing, component: str, opts, extra_etas=(),
         # the node on the iso-eta chord line whose projection on e_chord is y_sc (the
         # section coordinates are projections of iso-eta points), lifted by z_sc
         c_iso = (te - le) / np.linalg.norm(te - le)
-        nodes.append(ref + sc[0] / (c_iso @ c) * c_iso + sc[1] * n)
+        eiso.append(c_iso / (c_iso @ c))
+        nodes.append(ref + sc[0] * eiso[-1] + sc[1] * n)
     heights = np.array([np.mean(b.z_upper - b.z_lower) for b in boxes])
     ribs = []
     if opts.include_ribs:
@@ -327,7 +340,7 @@ def surface_geometry(aircraft, wing, component: str, opts, extra_etas=(),
                            wing.symmetry == "x-z-plane", etas,
                            np.array(refs), np.array(ec), np.array(en), tuple(boxes),
                            np.array(nodes), np.array(scs), np.array(pitches),
-                           np.array(ribs, float).reshape(-1, 2))
+                           np.array(ribs, float).reshape(-1, 2), np.array(eiso))
 
 
 def fuselage_geometry(fus, attach_x: dict[str, float], opts) -> FuselageGeometry:

@@ -162,6 +162,18 @@ class BoxBeamModel(StructuralModel):
         """Thicknesses and areas from CPACS (defaults from the options where absent)."""
         return self.geometry(aircraft).layout.state
 
+    def sized_structure(self, aircraft, sizing: SizingState):
+        """``sizing`` as a model-neutral SizedStructure: per station a CS region between
+        the midpoints to its neighbours (:mod:`.sized`)."""
+        from .sized import sized_structure
+        return sized_structure(self, aircraft, sizing)
+
+    def stringer_pitches(self, aircraft) -> dict:
+        """{stringer variable: pitch [m]} (the stiffening-ratio rule of the sizers,
+        :mod:`loadsfw.sizing.proportions`)."""
+        from .sizing import stringer_pitches
+        return stringer_pitches(self.geometry(aircraft).surfaces)
+
     def _check_sizing(self, geo, sizing: SizingState) -> np.ndarray:
         ref = geo.layout.state
         if sizing.names != ref.names:

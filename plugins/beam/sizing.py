@@ -100,3 +100,16 @@ def build_layout(surfaces, fuselage, fuselage_t: float, opts) -> SizingLayout:
     state = SizingState(tuple(names), values, np.array(lower), np.array(upper), tuple(comps),
                         tuple(regions), tuple(units))
     return SizingLayout(tuple(slices), np.asarray(scale, float), state)
+
+
+def stringer_pitches(surfaces) -> dict:
+    """{stringer variable name: stringer pitch [m]} of the box-beam surfaces (the pairs of
+    :class:`loadsfw.sizing.proportions.StiffeningRatio`)."""
+    out = {}
+    for surf in surfaces:
+        for i, box in enumerate(surf.boxes):
+            for g, side in (("a_upper", 0), ("a_lower", 1)):
+                for j in range(len(getattr(box, g))):
+                    out[f"{surf.label}/{_REGION[g][0].format(j)}/s{i:02d}"] = \
+                        float(surf.pitch[i, side])
+    return out

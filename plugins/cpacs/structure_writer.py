@@ -1,6 +1,7 @@
 """The sized wingbox written into a CPACS component segment (issue #12 item 7).
 
-Input: a :class:`loadsfw.pipeline.handoff.SizedStructure` — per lifting-surface component
+Input: a :class:`loadsfw.contracts.SizedStructure` (what a structural model's
+``sized_structure(aircraft, sizing)`` returns, model-neutral) — per lifting-surface component
 segment, sizing *regions* ``[eta_0, eta_1]`` (CS eta) with the skin thickness of every
 bay (between two spars), the web thickness and the two cap areas of every spar, and the
 CPACS spar (``sparSegment`` uID) each web belongs to. Written, in CPACS 3 terms that

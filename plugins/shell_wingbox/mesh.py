@@ -5,7 +5,11 @@ Built from the station geometry of the box-beam model
 ``ref`` on the front spar, the section axes ``e_chord``/``e_normal`` and the
 :class:`~loadsfw.sections.BoxSection` with the spar positions and the upper/lower skin
 heights at the spars), so that both models share stations, loads reference axis and
-initial sizing:
+initial sizing. The rib sections lie on the CPACS iso-eta lines through the true spar
+points (``ref + y e_iso + z e_normal``, ``SurfaceGeometry.section_chord``), not on the
+box-beam's planes perpendicular to the axis: where the axis turns (the unswept centre box
+meets the swept outer wing) perpendicular sections of neighbouring stations cross inside
+the box and would give inverted elements (:func:`check_quads` refuses those):
 
 * **stations** = rib stations: a rib web at every station; ``span_elements`` elements
   along the span between two stations;
@@ -84,6 +88,35 @@ class WingMesh:
         return len(self.xyz)
 
 
+class MeshError(ValueError):
+    """An invalid wingbox mesh (inverted or degenerate elements); ``bays`` names them."""
+
+    def __init__(self, message: str, bays=()) -> None:
+        super().__init__(message)
+        self.bays = tuple(int(b) for b in bays)
+
+
+def check_quads(xyz, quads, group, bay, min_ratio: float = 0.05) -> None:
+    """Refuse inverted and degenerate quadrilaterals: at each corner the cross product
+    of the two edges must point along the element normal (the diagonals' cross product)
+    and be at least ``min_ratio`` of the mean corner value (a corner Jacobian near zero
+    or negative: a bow-tie or a folded element, whose stresses are meaningless).
+    Raises :class:`MeshError` naming the groups and bays of the bad elements."""
+    p = np.asarray(xyz, float)[np.asarray(quads)]                     # (n, 4, 3)
+    n = np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    n /= np.maximum(np.linalg.norm(n, axis=1), 1e-300)[:, None]
+    e_next = np.roll(p, -1, axis=1) - p
+    e_prev = np.roll(p, 1, axis=1) - p
+    jac = np.einsum("nki,ni->nk", np.cross(e_next, e_prev), n)        # (n, 4)
+    bad = np.any(jac <= min_ratio * np.abs(jac).mean(axis=1)[:, None], axis=1)
+    if bad.any():
+        which = sorted({(GROUPS[int(g)], int(b)) for g, b in zip(group[bad], bay[bad])})
+        raise MeshError(f"{int(bad.sum())} inverted or degenerate shell elements "
+                        f"(corner Jacobian below {min_ratio:g} of the element mean) in "
+                        + ", ".join(f"{g} bay/station {b}" for g, b in which[:8])
+                        + (" …" if len(which) > 8 else ""), [b for _, b in which])
+
+
 def used_spars(surf) -> np.ndarray:
     """Indices of the spars meshed: all when every station has the same count, else the
     front and rear spar."""
@@ -133,7 +166,8 @@ def wing_mesh(surf, span_elements: int = 2, web_elements: int = 2,
     zli = zl[:, cell_of] + frac * (zl[:, np.minimum(cell_of + 1, n_sp - 1)] - zl[:, cell_of])
     hj = np.linspace(0.0, 1.0, J)
     z = zli[:, :, None] + hj[None, None, :] * (zui - zli)[:, :, None]       # (K, I, J)
-    G = (surf.ref[:, None, None, :] + yl[:, :, None, None] * surf.e_chord[:, None, None, :]
+    e_sec = getattr(surf, "section_chord", surf.e_chord)       # the true section points
+    G = (surf.ref[:, None, None, :] + yl[:, :, None, None] * e_sec[:, None, None, :]
          + z[..., None] * surf.e_normal[:, None, None, :])
     # span sections by linear interpolation between stations
     k_of = np.minimum(np.arange(S) // span_elements, K - 2)
@@ -177,6 +211,7 @@ def wing_mesh(surf, span_elements: int = 2, web_elements: int = 2,
         add_quads(q, GROUPS.index("rib"), cell_of[i0][:, None], k)
     quads = np.concatenate(quads)
     assert quads.min() >= 0
+    check_quads(xyz, quads, np.concatenate(qg), np.concatenate(qb))
 
     beams, bg, bp, bb, bv = [], [], [], [], []
     w0, w1 = (1 - t[:-1, None]), t[:-1, None]

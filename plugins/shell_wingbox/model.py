@@ -36,9 +36,9 @@ from loadsfw.fe.assembly import element_dofs, lumped_mass_matrix
 from loadsfw.plugins.beam.model import BoxBeamModel, BoxBeamOptions, _doc, pylon_stiffness
 from loadsfw.sections import BoxSection
 
-from .mesh import GROUPS, WingMesh, wing_mesh
+from .mesh import GROUPS, MeshError, WingMesh, wing_mesh
 from .connections import extended_sets, retained_set, side_pylons
-from .superelement import GroupMaterials, WingSuperelement, build_side
+from .superelement import GroupMaterials, WingSuperelement, build_side, side_tip_solutions
 
 #: sign of each DoF component under the reflection y → -y
 MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
@@ -159,8 +159,14 @@ class ShellWingboxModel(StructuralModel):
         for j, s in enumerate(geo.surfaces):
             if s.label not in shell_labels:
                 continue
-            mesh = wing_mesh(s, o.span_elements, o.web_elements, o.elements_between_stringers,
-                             None, o.spider_points)
+            try:
+                mesh = wing_mesh(s, o.span_elements, o.web_elements,
+                                 o.elements_between_stringers, None, o.spider_points)
+            except MeshError as exc:
+                raise InputError(f"shell-wingbox mesh of {s.label!r}: {exc} (stations at "
+                                 f"CS eta {np.round(s.eta[list(exc.bays)], 4).tolist()}; "
+                                 "check the spar and station definitions)",
+                                 file=aircraft.source, place=f"wing {s.wing_uid}") from None
             n_c, n_sp = mesh.n_cells, mesh.n_spars
             sizes = {"t_upper": n_c, "t_lower": n_c, "t_web": n_sp, "a_upper": n_c,
                      "a_lower": n_c, "cap_upper": n_sp, "cap_lower": n_sp}
@@ -225,6 +231,32 @@ class ShellWingboxModel(StructuralModel):
         regions' thicknesses and areas (initial values: the box-beam boxes' means), then
         the station ribs' web thicknesses (initial: the option ``rib_thickness``)."""
         return self.layout(aircraft)[3]
+
+    def sized_structure(self, aircraft, sizing: SizingState):
+        """``sizing`` as a model-neutral SizedStructure: shell regions ``rNN`` over their
+        station bays, box-beam station regions elsewhere (:mod:`.sized`)."""
+        from .sized import sized_structure
+        return sized_structure(self, aircraft, sizing)
+
+    def stringer_pitches(self, aircraft) -> dict:
+        """{stringer variable: pitch [m]}: the box-beam surfaces' (their variables kept),
+        and per shell region, cover and cell the mean stringer spacing of its skin quads
+        (the ``b`` of the skin-buckling rows; cells without stringers have none)."""
+        geo, keep, shells, ref = self.layout(aircraft)
+        out = self.beam.stringer_pitches(aircraft)
+        names = ref.names
+        ebs = self.options.elements_between_stringers
+        for sh in shells:
+            m = sh.mesh
+            xyz = m.xyz[m.quads]
+            b = np.linalg.norm(xyz[:, 3] - xyz[:, 0], axis=1) * ebs
+            for grp, cover in ((0, "a_upper"), (1, "a_lower")):
+                q = np.nonzero((m.quad_group == grp)
+                               & (m.stringer_count[np.minimum(m.quad_part, m.n_cells - 1)] > 0))[0]
+                v = sh.var(cover, m.quad_bay[q], m.quad_part[q])
+                for i in np.unique(v):
+                    out[names[int(i)]] = float(b[q[v == i]].mean())
+        return out
 
     def _split(self, aircraft, sizing: SizingState):
         geo, keep, shells, ref = self.layout(aircraft)
@@ -338,13 +370,8 @@ class ShellWingboxModel(StructuralModel):
     def side_superelement(self, aircraft, sizing: SizingState, label: str = "wing"
                           ) -> WingSuperelement:
         """The reduced right side of shell surface ``label`` for ``sizing``."""
-        geo, shells, _, v = self._split(aircraft, sizing)
-        sh = next((s for s in shells if s.label == label), None)
-        if sh is None:
-            raise InputError(f"shell-wingbox: no shell surface {label!r}")
-        hit = self.superelements.get((label, "r"))
-        if (hit is not None and self._built is not None and self._built[0] is aircraft
-                and self._built[1] == v.tobytes()):
+        geo, sh, v, hit = self._side(aircraft, sizing, label)
+        if hit is not None:
             return hit                                   # the last build's, same sizing
         o = self.options
         t_q = np.where(sh.quad_var >= 0, v[np.maximum(sh.quad_var, 0)], o.rib_thickness)
@@ -353,6 +380,39 @@ class ShellWingboxModel(StructuralModel):
                           pylons=side_pylons(geo, sh.surface)[0],
                           pylon_connection=o.pylon_connection, retained=o.retained,
                           bending=o.shell_bending, block=o.guyan_block)
+
+    def _side(self, aircraft, sizing: SizingState, label: str):
+        """(geometry, shell layout, state values, the last build's superelement of the
+        right side when ``sizing`` is that build's, else None)."""
+        geo, shells, _, v = self._split(aircraft, sizing)
+        sh = next((s for s in shells if s.label == label), None)
+        if sh is None:
+            raise InputError(f"shell-wingbox: no shell surface {label!r}")
+        hit = self.superelements.get((label, "r"))
+        same = (hit is not None and self._built is not None and self._built[0] is aircraft
+                and self._built[1] == v.tobytes())
+        return geo, sh, v, hit if same else None
+
+    def side_tip_solutions(self, aircraft, sizing: SizingState, label: str = "wing"
+                           ) -> np.ndarray:
+        """(n_g, 6) displacements of the right side of ``label`` under unit loads at its
+        tip LRA node, root held (:func:`.superelement.side_tip_solutions`): the last
+        build's superelement when the sizing is that build's, else one direct solve."""
+        geo, sh, v, hit = self._side(aircraft, sizing, label)
+        if hit is not None:
+            from loadsfw.fe.solve import static
+            K = len(hit.lra_xyz)
+            P = np.zeros((hit.K_red.shape[0], 6))   # station nodes first, then others
+            P[6 * (K - 1):6 * K] = np.eye(6)
+            return hit.full_displacements(static(hit.K_red, P, spc=np.arange(6)))
+        o = self.options
+        t_q = np.where(sh.quad_var >= 0, v[np.maximum(sh.quad_var, 0)], o.rib_thickness)
+        return side_tip_solutions(sh.mesh, geo.surfaces[sh.surface].nodes, t_q,
+                                  v[sh.beam_var], sh.materials,
+                                  root_connection=o.root_connection,
+                                  pylons=side_pylons(geo, sh.surface)[0],
+                                  pylon_connection=o.pylon_connection, retained=o.retained,
+                                  bending=o.shell_bending)
 
     def sizing_problem(self, task, options):
         """The sizing problem of the shell regions on the full model (element stresses

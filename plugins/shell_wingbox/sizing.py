@@ -1,4 +1,5 @@
-"""Sizing of the shell regions on the full wingbox model.
+"""Sizing of the shell regions on the full wingbox model (the pairs of every bay; the
+problem over x, its mass and fuselage terms: :mod:`.problem`).
 
 For every monitoring station of a shell surface with critical loads (the LRA edge
 p → c, bay ``i_c − 1`` between stations ``i_c − 1`` and ``i_c``), the ultimate cut loads
@@ -42,6 +43,15 @@ From these, at any x (analytic gradients, the FD agreement is tested):
                           quads q, stringer beams s of the cell in the bay); owned by the
                           stringer variable (fully-stressed exponent ``t̄ b / A``, a Newton
                           step on ln g); no shear interaction (as in the box-beam sizer)
+``rib_crushing``          (opt-in: add it to ``constraints``) the rib web between the
+                          covers under their crushing line load ``W`` (Brazier; below):
+                          the larger of the von Mises ratio with ``N_v = N_y − W`` as the
+                          vertical membrane resultant and ``R_c + R_s²`` (Bruhn C5, as the
+                          skin plates), ``R_c = max(−N_v, 0)/t / σ_cr``, ``σ_cr = k π²E/
+                          (12(1−ν²)) (t/a)²``, ``k = min_m (m a/h + h/(m a))²`` (plate
+                          simply supported on the covers and the stiffeners/spars, loaded
+                          on its cover edges of width a), R_s the rib's ``web_buckling``
+                          ratio; owned by the rib, local exponent ``−g/(t ∂g/∂t)``
 ========================= ==============================================================
 
 **Ribs**: one web thickness per station rib (``<label>/rib/sNN``). The rib at the
@@ -50,11 +60,23 @@ unit solutions): ``strength`` (von Mises, web material) and ``web_buckling`` of 
 web panel between the covers and the rib stiffeners (``b = min(h, a)``, h the rib height,
 a the option ``web_stiffener_pitch``, the cell width between spars when 0), part
 ``rib/sNN``. The cut loads are applied at the tip, so a rib carries the distortion of the
-box under its station's cut load (taper, shear-flow redistribution), not the local
-introduction of its station's nodal loads, and the linear model has no crushing pressure
-from the covers' bending curvature (Brazier 1927: N κ per unit cover area, N the cover
-load intensity, κ the bending curvature; not modelled): rib sizes are a lower bound.
-The root rib (station 0) owns no constraint and keeps its value.
+box under its station's cut load (taper, shear-flow redistribution, the kink forces of
+the faceted covers), not the local introduction of its station's nodal loads.
+``rib_crushing`` adds what the linear model lacks, the **crushing load** of the covers
+from the bending curvature (Brazier 1927; Niu, *Airframe Structural Design*, 1988, wing
+ribs, "crushing load"): a cover of spanwise load intensity N on a box bent to curvature
+κ presses on the ribs with ``p = N κ`` per unit area, inwards for both covers; per cell
+(:func:`.ratios.cover_loads`) N is the Farrar panel load intensity, signed
+(``(Σ_q σ_x t A_q + Σ_s σ_s A ℓ_s) / Σ_q A_q``) and ``κ = (ε̄_lower − ε̄_upper) / h`` the
+spanwise membrane strain difference of the covers' skin quads over the distance of the
+covers (the box's own curvature at the cell; the LRA rotation gradient would average the
+section and include the spiders); the rib collects the half bays either side,
+``W = max(w_u, w_l, 0)``, ``w = Σ ½ L_bay p_bay`` (the covers lie straight between the
+ribs; the tip rib: the inboard half bay), both bays under the station's rows (the
+unit solutions cover the whole side), held within the call like the other resultants.
+The rib's vertical compression is the superposition ``N_v = N_y − W`` (N_y of the linear
+model: the kink forces of the faceted covers; W: the deformation's curvature). The root
+rib (station 0) owns no constraint and keeps its value.
 
 **Fuselage**: the box-beam sizer's fuselage block (:func:`loadsfw.plugins.sizing.boxbeam.
 fuselage_block`, :mod:`loadsfw.sizing.fuselage`; sizer option ``fuselage``) over the
@@ -72,117 +94,34 @@ components much, and the loop's next analysis takes it up again).
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 from loadsfw.errors import InputError
 from loadsfw.fe.shell_section import isotropic_plane_stress
-from loadsfw.fe.solve import static
-from loadsfw.plugins.sizing.boxbeam import _allowables, fuselage_block
-from loadsfw.sizing.constraints import _plate_factor, ks_aggregate
-from loadsfw.sizing.problem import ConstraintSet
+from loadsfw.plugins.sizing.boxbeam import _allowables
+from loadsfw.sizing.constraints import _plate_factor
 
 from .mesh import GROUPS
-from .ratios import _PANEL, _ROD, _SKIN, _WEB, pair_values, panel_pairs, prune
+from .problem import ShellSizingProblem, _component_mass, _fuselage
+from .ratios import (_CRUSH, _PANEL, _ROD, _SKIN, _WEB, cover_loads, crushing_line_load,
+                     crushing_pairs, panel_pairs, prune)
 from .stress import shell_strains
+
 #: load rows kept per element and constraint: those with the largest ratios at the
 #: analysed sizing (the governing row and the next ones)
 KEEP_ROWS = 4
 
 
-class ShellSizingProblem:
-    """Constraints and mass of the shell regions as functions of x (module docstring);
-    the interface of :class:`loadsfw.sizing.BoxSizingProblem` (``n``, ``c``,
-    ``stations``, :meth:`mass`, :meth:`evaluate`)."""
-
-    def __init__(self, pairs: dict, keys: list, cases: list, c, mass0: float,
-                 stations, exponent_buckling: float, blocks=()) -> None:
-        self.p = pairs
-        self.keys = keys                      # constraint group -> (station, kind, part)
-        self.cases = cases                    # constraint group -> case names of the rows
-        self.c = np.asarray(c, float)
-        self.n = len(self.c)
-        self.mass0 = float(mass0)
-        self.stations = list(stations)
-        self.exponent_buckling = float(exponent_buckling)
-        #: further constraint blocks over x (``evaluate(x, aggregate, ks_rho)``), e.g. the
-        #: fuselage shell (:class:`loadsfw.sizing.fuselage.FuselageStations`)
-        self.blocks = list(blocks)
-
-    def mass(self, x) -> float:
-        return self.mass0 + float(self.c @ np.asarray(x, float))
-
-    # ------------------------------------------------------------------ pair values
-    def _pairs(self, x):
-        return pair_values(self.p, x)[:7]
-
-    def evaluate(self, x, aggregate: str | None = None, ks_rho: float = 50.0,
-                 per_point: bool = False) -> ConstraintSet:
-        """All constraints at x (``per_point`` has no effect: one constraint per part);
-        ``aggregate="station"``: one KS envelope per station. The blocks' rows follow."""
-        cs = self._shell_rows(x, aggregate, ks_rho)
-        if not self.blocks:
-            return cs
-        return ConstraintSet.concatenate([cs] + [b.evaluate(x, aggregate, ks_rho)
-                                                 for b in self.blocks])
-
-    def _shell_rows(self, x, aggregate, ks_rho) -> ConstraintSet:
-        grp, g, it, dt, ia, da, row = self._pairs(x)
-        keep = grp >= 0
-        grp, g, it, dt, ia, da, row = (a[keep] for a in (grp, g, it, dt, ia, da, row))
-        order = np.lexsort((-g, grp))
-        first = order[np.r_[0, np.nonzero(np.diff(grp[order]))[0] + 1]] if len(order) \
-            else np.zeros(0, int)
-        gid = grp[first]
-        gv = g[first]
-        r_, c_, v_ = [], [], []
-        for k, (var, d) in enumerate(((it, dt), (ia, da))):
-            w = var[first] >= 0
-            r_.append(np.nonzero(w)[0])
-            c_.append(var[first][w])
-            v_.append(d[first][w])
-        G = sp.coo_array((np.concatenate(v_), (np.concatenate(r_), np.concatenate(c_))),
-                         shape=(len(gid), self.n)).tocsr()
-        G.sum_duplicates()
-        keys = [self.keys[i] for i in gid]
-        cases = tuple(self.cases[i][row[f]] for i, f in zip(gid, first))
-        owner = np.array([self.p_owner[i] for i in gid], int)
-        expo = np.array([self.exponent_buckling if k[1] in ("skin_buckling", "web_buckling")
-                         else 1.0 for k in keys])       # plate buckling g ∝ t⁻³, else ∝ 1/x
-        # Farrar, owned by the stringer area A: g ∝ 1/(t + A/b), the local exponent
-        # η = −g / (A ∂g/∂A) = t̄ b / A (a Newton step on ln g; 1 if A carried it all)
-        pan = np.nonzero((np.array([k[1] for k in keys]) == "panel_buckling")
-                         & (owner >= 0) & (gv > 0))[0]
-        if len(pan):
-            d_own = np.asarray(G[pan, owner[pan]]).ravel()
-            x_own = np.asarray(x, float)[owner[pan]]
-            ok = d_own < 0
-            expo[pan[ok]] = -gv[pan[ok]] / (x_own[ok] * d_own[ok])
-        st, kind, part = (tuple(k[j] for k in keys) for j in range(3))
-        if aggregate == "station":
-            gs, Gs, sts, cs_ = [], [], [], []
-            Gd = G.toarray()
-            for name in dict.fromkeys(st):
-                m = np.array([s == name for s in st])
-                ks, kg = ks_aggregate(gv[m], Gd[m], ks_rho)
-                gs.append(ks)
-                Gs.append(kg)
-                sts.append(name)
-                cs_.append(np.array(cases, dtype=object)[m][int(np.argmax(gv[m]))])
-            n = len(gs)
-            return ConstraintSet(np.array(gs), sp.csr_array(np.array(Gs).reshape(n, self.n)),
-                                 tuple(sts), ("ks",) * n, ("all",) * n, tuple(cs_),
-                                 -np.ones(n, int), np.ones(n))
-        return ConstraintSet(gv, G, st, kind, part, cases, owner, expo)
-
-
-def shell_sizing_problem(model, task, opts):
-    """(ShellSizingProblem, free (n,) bool, {component: (c, m0)}) of ``task``."""
+def shell_sizing_problem(model, task, opts, x_analysis=None, _blocks=None, _comp=None):
+    """(ShellSizingProblem, free (n,) bool, {component: (c, m0)}) of ``task``; the full
+    model analysed at ``x_analysis`` (default: the task's sizing; the mass terms always
+    refer to the task's sizing and its FE model)."""
     aircraft = task.aircraft
     geo, keep, shells, ref = model.layout(aircraft)
     if task.sizing.names != ref.names:
         raise InputError("the sizing state does not belong to this shell-wingbox model")
     from .model import MIRROR, _surface_nodes
-    x = np.asarray(task.sizing.values, float)
+    x = np.asarray(task.sizing.values if x_analysis is None else x_analysis, float)
+    analysed = task.sizing if x_analysis is None else task.sizing.with_values(x)
     n = len(x)
     kinds = set(opts.constraints)
     lra = task.fe.lra
@@ -192,7 +131,7 @@ def shell_sizing_problem(model, task, opts):
     crit = task.critical
     col = {nm: j for j, nm in enumerate(crit.station_names)}
     keys, key_index, cases_of, owners = [], {}, [], []
-    fam = {_SKIN: [], _WEB: [], _ROD: [], _PANEL: []}
+    fam = {_SKIN: [], _WEB: [], _ROD: [], _PANEL: [], _CRUSH: []}
     c_mass = np.zeros(n)
     station_names = []
     free = np.zeros(n, bool)
@@ -241,27 +180,31 @@ def shell_sizing_problem(model, task, opts):
                 (st.name, L, tuple(nm for nm, o in zip(crit.case_names, ok) if o)))
         if not bay_loads:
             continue
-        se = model.side_superelement(aircraft, task.sizing, sh.label)
         K = len(m.spiders)
         bays = sorted(bay_loads)
         # the cut loads enter at the tip LRA node (moment transferred), far from the bays
-        # they size (St-Venant): six unit solutions serve every bay
-        Pu = np.zeros((se.K_red.shape[0], 6))   # station nodes first, then retained/pylon nodes
-        Pu[6 * (K - 1):6 * K, :] = np.eye(6)
-        u_a = static(se.K_red, Pu, spc=np.arange(6))
-        U = se.full_displacements(u_a).reshape(-1, 6, 6)                 # (nodes, 6, 6)
-        x_tip = se.lra_xyz[K - 1]
+        # they size (St-Venant): six unit solutions serve every bay (the last build's
+        # superelement, or one direct solve of the side at the analysed sizing)
+        U = model.side_tip_solutions(aircraft, analysed, sh.label).reshape(-1, 6, 6)
+        lra_xyz = np.asarray(surf.nodes, float)
+        x_tip = lra_xyz[K - 1]
         for bay in bays:
-            x_c = se.lra_xyz[bay + 1]
+            x_c = lra_xyz[bay + 1]
             bay_loads[bay] = [(nm, np.hstack([L[:, :3], L[:, 3:] - np.cross(x_tip - x_c,
                                                                               L[:, :3])]), cn)
                               for nm, L, cn in bay_loads[bay]]
         allow = {p: _allowables(aircraft, getattr(surf.boxes[0].materials, p), opts)
                  for p in ("skin_upper", "skin_lower", "web", "stringer", "cap")}
         ebs = model.options.elements_between_stringers
+        t_all = np.where(sh.quad_var >= 0, x[np.maximum(sh.quad_var, 0)], 0.0)
         for bay in bays:
             Uj = U
             rib = m.quad_group == GROUPS.index("rib")
+            # rib crushing: the covers of the bays either side of the rib, unit columns
+            covers = [cover_loads(m, U, bb, t_all, x[sh.beam_var], mat,
+                                  model.options.span_elements)
+                      for bb in (bay, bay + 1) if bb <= K - 2] \
+                if "rib_crushing" in kinds else []
             # the bay's skins and spar webs, and the rib at its outboard station
             qsel = np.nonzero(np.where(rib, m.quad_bay == bay + 1, m.quad_bay == bay))[0]
             bsel = np.nonzero(m.beam_bay == bay)[0]
@@ -395,6 +338,14 @@ def shell_sizing_problem(model, task, opts):
                     "Fc": rep([allow[p].compression for p in mat_b]),
                     "row": np.tile(np.arange(R_), len(bsel)),
                     "el": np.repeat(np.arange(len(bsel)), R_)}
+                if covers and _WEB in loc:
+                    h_e = chord * model.options.web_elements
+                    a_e = (np.full(len(qsel), opts.web_stiffener_pitch)
+                           if getattr(opts, "web_stiffener_pitch", 0.0) > 0 else a_rib)
+                    loc[_CRUSH] = crushing_pairs(
+                        loc[_WEB], is_rib, part, crushing_line_load(covers, Lr), h_e, a_e,
+                        lambda e: group("rib_crushing", f"rib/s{bay + 1:02d}",
+                                        sh.quad_var[qsel[e]]))
                 if "panel_buckling" in kinds:
                     loc[_PANEL] = panel_pairs(sh, qsel, grpq, part, is_skin & (ia >= 0), ia, b,
                                           a_rib, area[qsel], t0, sm[..., 0], bsel, is_str,
@@ -409,55 +360,21 @@ def shell_sizing_problem(model, task, opts):
     for fid, parts in fam.items():
         if parts:
             pairs[fid] = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-    comp = _component_mass(model, task, geo, keep, shells, c_mass)
-    fus = _fuselage(task, opts, geo, keep, n)
-    if fus is not None:
-        free[fus.index] = True
+    # the mass terms do not depend on the analysis: a re-analysis reuses them
+    comp = _component_mass(model, task, geo, keep, shells, c_mass) if _comp is None else _comp
+    blocks = _blocks
+    if blocks is None:
+        fus = _fuselage(task, opts, geo, keep, n)
+        blocks = () if fus is None else (fus,)
+    for b in blocks:
+        free[b.index] = True
     free &= task.sizing.upper > task.sizing.lower
     c_tot = sum(c for c, _ in comp.values())
+    x_task = np.asarray(task.sizing.values, float)
     prob = ShellSizingProblem(pairs, keys, cases_of, c_tot,
-                              float(task.fe.structural_mass) - float(c_tot @ x),
-                              dict.fromkeys(station_names), opts.exponent_buckling,
-                              () if fus is None else (fus,))
+                              float(task.fe.structural_mass) - float(c_tot @ x_task),
+                              dict.fromkeys(station_names), opts.exponent_buckling, blocks)
     prob.p_owner = np.array(owners, int)
+    prob._rebuild = lambda x_new: shell_sizing_problem(model, task, opts, x_new, blocks,
+                                                       comp)[0]
     return prob, free, comp
-
-
-
-def _component_mass(model, task, geo, keep, shells, c_shell) -> dict:
-    """{component: (c (n,), m0)} with the mass linear in x: the shell surfaces' elements
-    (``c_shell``: ρ t A of the quads, ρ A ℓ of the beams, both sides) and the box-beam
-    elements of the other components (the box-beam element mass jacobian, its variables
-    at their place in the shell state)."""
-    aircraft = task.aircraft
-    x = np.asarray(task.sizing.values, float)
-    n = len(x)
-    _, _, bb_state, _ = model._split(aircraft, task.sizing)
-    J = model.beam.element_jacobian(aircraft, bb_state)["mass"]
-    length = np.linalg.norm(geo.xyz_g[geo.conn[:, 1]] - geo.xyz_g[geo.conn[:, 0]], axis=1)
-    shell_comp = {geo.surfaces[sh.surface].component for sh in shells}
-    comp = {}
-    for name, mass in task.fe.component_mass.items():
-        if name in shell_comp:
-            cv = c_shell
-        else:
-            sel = np.array([c == name for c in geo.comp_e], float) * length
-            cv = np.zeros(n)
-            cv[:len(keep)] = np.asarray(J.T @ sel).ravel()[keep]
-        comp[name] = (cv, float(mass) - float(cv @ x))
-    return comp
-
-
-def _fuselage(task, opts, geo, keep, n):
-    """The box-beam sizer's fuselage block (:func:`loadsfw.plugins.sizing.boxbeam.
-    fuselage_block`) over the shell state's fuselage variables (the box-beam ones, kept
-    at their place), or None (option ``fuselage`` off, no fuselage or no loads)."""
-    if geo.fuselage is None or not getattr(opts, "fuselage", False):
-        return None
-    at = {int(j): i for i, j in enumerate(keep)}
-    f_index = np.full(len(geo.fuselage.nodes), -1)
-    for lab, i, sl in geo.layout.slices:
-        if lab == "fuselage" and int(sl.start) in at:
-            f_index[i] = at[int(sl.start)]
-    return fuselage_block(task, opts, geo.fuselage.nodes, geo.fuselage.polygons, f_index,
-                          geo.fuselage_material, n)

@@ -249,6 +249,35 @@ def side_constraints(mesh: WingMesh, lra_xyz, root_connection: str = "rigid",
     return constraint_transform(6 * len(xyz), dep, R)
 
 
+def side_tip_solutions(mesh: WingMesh, lra_xyz, t_quad, a_beam, mat: GroupMaterials, *,
+                       root_connection: str = "rigid", bending: str = "QUAD4",
+                       pylons: SidePylons | None = None, pylon_connection: str = "rbe3",
+                       retained: str = "lra") -> np.ndarray:
+    """(n_g, 6) full-model displacements of one side under the six unit loads at its tip
+    LRA node, the root LRA node held — what the sizing problem needs of a re-analysis —
+    by one sparse factorisation of the constrained n-set and six solves, without the
+    Guyan reduction (whose statics are exact: the same solution as
+    ``full_displacements(static(K_red, P, spc=root))`` of :func:`build_side`, tested)."""
+    from loadsfw.fe.solve import static
+    lra_xyz = np.asarray(lra_xyz, float)
+    if pylons is not None and not len(pylons):
+        pylons = None
+    K, _, _ = assemble_side(mesh, lra_xyz, t_quad, a_beam, mat, bending, False, pylons)
+    T, n_set = side_constraints(mesh, lra_xyz, root_connection, pylons=pylons,
+                                pylon_connection=pylon_connection, retained=retained)
+    K_nn = (T.T @ K @ T).tocsr()
+    pos = -np.ones(K.shape[0], int)
+    pos[n_set] = np.arange(len(n_set))
+    k_tip = len(lra_xyz) - 1
+    root = pos[6 * mesh.n_nodes + np.arange(6)]
+    tip = pos[6 * (mesh.n_nodes + k_tip) + np.arange(6)]
+    if np.any(root < 0) or np.any(tip < 0):
+        raise RuntimeError("shell-wingbox: an LRA DoF became dependent")
+    P = np.zeros((len(n_set), 6))
+    P[tip, np.arange(6)] = 1.0
+    return T @ static(K_nn, P, spc=root)
+
+
 def build_side(mesh: WingMesh, lra_xyz, t_quad, a_beam, mat: GroupMaterials, *,
                root_connection: str = "rigid", bending: str = "QUAD4",
                coupled_mass: bool = True, block: int = 128, keep_full: bool = False,

@@ -27,9 +27,14 @@ import scipy.sparse as sp
 from loadsfw.contracts import Constraint, Sizer, SizingResult
 from loadsfw.errors import InputError
 from loadsfw.sizing import KINDS, SQPOptions, fully_stressed, sqp
+from loadsfw.sizing.proportions import StiffeningRatio, pairs_by_name
 
 from .aeroelastic import AeroelasticBuilder, parse
 from .boxbeam import box_beam_problem, fuselage_parameters
+
+
+#: kinds a structural model may offer beyond :data:`KINDS` (the box-beam sizer ignores them)
+OPT_IN_KINDS = ("rib_crushing",)
 
 
 def sizing_problem(task, options):
@@ -53,7 +58,8 @@ class CommonOptions:
     ultimate_factor: float = _doc("ultimate / limit load factor (§25.303)", default=1.5,
                                   meta={"min": 1.0})
     constraints: tuple[str, ...] = _doc(
-        "constraint kinds: strength, skin_buckling, panel_buckling, web_buckling",
+        "constraint kinds: strength, skin_buckling, panel_buckling, web_buckling; "
+        "rib_crushing (shell-wingbox only, opt-in: docs/shell_wingbox.md)",
         default=KINDS)
     allowable_tension: float = _doc("tension allowable where the CPACS material has none [Pa]",
                                     default=420e6)
@@ -78,6 +84,10 @@ class CommonOptions:
         "controls}, divergence: {margin, speed, points}, flutter: {margin, speed, points, "
         "mass_cases, n_modes, ...}} (docs/sizing.md)",
         default_factory=dict)
+    stringer_skin_ratio: float = _doc(
+        "lower bound of the stiffening ratio A/(b t) of every cover panel (stringer area "
+        "A, pitch b, skin t), a design rule owned by the stringer area; 0: off "
+        "(loadsfw/sizing/proportions.py)", default=0.5, meta={"min": 0.0})
     fuselage: bool = _doc("size the fuselage shell thickness (strength, curved-panel "
                           "buckling, §25.365 pressure; docs/sizing.md)", default=True)
     fuselage_pressure: float = _doc("maximum cabin pressure differential (relief valve, "
@@ -104,6 +114,11 @@ class CommonOptions:
         meta={"min": 0.0})
 
     def __post_init__(self) -> None:
+        bad = [k for k in self.constraints if k not in KINDS + OPT_IN_KINDS]
+        if bad:
+            raise InputError(f"unknown constraint kind(s) {bad}: expected some of "
+                             f"{list(KINDS + OPT_IN_KINDS)}",
+                             place="sizing.options.constraints")
         parse(self.aeroelastic)   # bad aeroelastic options fail at config validation
         pr = tuple(self.fuselage_pressurised)
         if len(pr) != 2 or not all(np.isfinite(pr)) or not 0.0 <= pr[0] <= pr[1] <= 1.0:
@@ -125,6 +140,13 @@ class FullyStressedOptions(CommonOptions):
                              default=2.0, meta={"min": 1.0})
     tol: float = _doc("stop the passes when no variable changes by more than this (relative)",
                       default=1e-3)
+    reanalyses: int = _doc("re-analyses of the structure within one call, for sizing "
+                           "problems that hold one analysis' internal loads (shell "
+                           "wing box; Anderson-accelerated, loadsfw/sizing/fsd.py); "
+                           "0: none", default=40, meta={"min": 0})
+    reanalysis_tol: float = _doc("stop re-analysing when the structural mass changes by "
+                                 "less than this (relative) between two analyses",
+                                 default=1e-4, meta={"gt": 0.0})
 
 
 @dataclasses.dataclass(frozen=True)
@@ -169,6 +191,22 @@ class _BoxSizer(Sizer):
         """(options, problem, free variables, component masses, aeroelastic
         constraints, sizing state) of one call."""
         prob, free, comp = sizing_problem(task, self.options)
+        ratio = self.options.stringer_skin_ratio
+        pitches = getattr(task.structure, "stringer_pitches", None)
+        # a structural model without stringers (no stringer_pitches) has no covers to
+        # proportion: the rule does not apply to it (the result's info says so)
+        self._ratio_note = ("" if ratio <= 0 or pitches is not None else
+                            f"stringer_skin_ratio not applied: the structural model "
+                            f"{getattr(task.structure, 'name', type(task.structure).__name__)!r}"
+                            " has no stringer_pitches")
+        if ratio > 0 and pitches is not None:
+            names = task.sizing.names
+            blk = StiffeningRatio(*pairs_by_name(names, pitches(task.aircraft)), ratio,
+                                  names, len(names))
+            if len(blk.index):
+                prob.blocks = [b for b in prob.blocks if not isinstance(b, StiffeningRatio)]
+                prob.blocks.append(blk)
+                free[blk.index] |= (task.sizing.upper > task.sizing.lower)[blk.index]
         return self.options, prob, free, comp, self._configured(task), task.sizing
 
     def add_constraint(self, constraint) -> None:
@@ -205,6 +243,8 @@ class _BoxSizer(Sizer):
                 info[f"{c.name}/eas"] = float(c.speed(x))
         new = task.sizing.with_values(x)
         masses = {k: float(v[0] @ x + v[1]) for k, v in comp.items()}
+        if getattr(self, "_ratio_note", ""):
+            info["stiffening_ratio"] = self._ratio_note
         info.update({"structural_mass": prob.mass(x), "n_constraints": len(cons),
                      "n_active": int(sum(c.active for c in cons)),
                      "max_ratio": float(np.max(cs.g, initial=0.0)),
@@ -227,11 +267,11 @@ class FullyStressedSizer(_BoxSizer):
         t0 = time.perf_counter()
         o, prob, free, comp, aero, s = self._setup(task)
         r = fully_stressed(prob, s.values, s.lower, s.upper, o.inner_iterations, o.max_change,
-                           o.tol, o.exponent_strength, free)
-        return self._result(task, prob, comp, r.x, r.constraints, None,
+                           o.tol, o.exponent_strength, free, o.reanalyses, o.reanalysis_tol)
+        return self._result(task, r.problem, comp, r.x, r.constraints, None,
                             {"method": self.name, "iterations": r.iterations,
-                             "converged": r.converged, "wall_time": time.perf_counter() - t0},
-                            aero)
+                             "analyses": r.analyses, "converged": r.converged,
+                             "wall_time": time.perf_counter() - t0}, aero)
 
 
 class SqpOsqpSizer(_BoxSizer):
