@@ -30,6 +30,24 @@ _SHARED = None        # the shared context in a worker process
 def _install(shared_bytes: bytes) -> None:
     global _SHARED
     _SHARED = pickle.loads(shared_bytes)
+    _exit_with_parent()
+
+
+def _exit_with_parent() -> None:
+    """End this worker when the driver process ends. A pool worker blocks on its call
+    queue, whose pipe it holds open itself, so a driver killed without cleanup (SIGTERM,
+    SIGKILL, an out-of-memory kill) would leave it waiting for ever; a daemon thread
+    waits on the parent's sentinel (ready when the parent exits) and ends the worker."""
+    import threading
+    from multiprocessing.connection import wait
+    parent = multiprocessing.parent_process()
+    if parent is None:
+        return
+
+    def watch() -> None:
+        wait([parent.sentinel])
+        os._exit(1)
+    threading.Thread(target=watch, name="loadsfw-parent-watch", daemon=True).start()
 
 
 def _call(task, item):
