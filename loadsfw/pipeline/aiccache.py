@@ -148,6 +148,7 @@ class CachedAeroModel:
         tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npy")
         np.save(tmp, arr)
         os.replace(tmp, path)
+        _touch(path)                 # its use on the clock ``since`` is read from
         return q
 
     def _make_room(self, nbytes: int) -> bool:
@@ -178,7 +179,12 @@ def _stat(path: Path) -> tuple[float, int]:
 
 
 def _touch(path: Path) -> None:
+    """Record a use: mtime = ``time.time()``, the clock of the run's start (``since``).
+    The file system stamps with a coarse clock that may lag ``time.time()`` by a tick, so
+    a table used just after the start could otherwise look older than the run and be
+    evicted as stale (seen as a flaky CI failure)."""
+    t = time.time()
     try:
-        os.utime(path)
+        os.utime(path, (t, t))
     except FileNotFoundError:
         pass
