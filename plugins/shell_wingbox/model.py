@@ -370,20 +370,15 @@ class ShellWingboxModel(StructuralModel):
     def side_superelement(self, aircraft, sizing: SizingState, label: str = "wing"
                           ) -> WingSuperelement:
         """The reduced right side of shell surface ``label`` for ``sizing``."""
-        geo, sh, v, hit = self._side(aircraft, sizing, label)
+        hit, args = self._side(aircraft, sizing, label)
         if hit is not None:
             return hit                                   # the last build's, same sizing
-        o = self.options
-        t_q = np.where(sh.quad_var >= 0, v[np.maximum(sh.quad_var, 0)], o.rib_thickness)
-        return build_side(sh.mesh, geo.surfaces[sh.surface].nodes, t_q, v[sh.beam_var],
-                          sh.materials, root_connection=o.root_connection,
-                          pylons=side_pylons(geo, sh.surface)[0],
-                          pylon_connection=o.pylon_connection, retained=o.retained,
-                          bending=o.shell_bending, block=o.guyan_block)
+        return build_side(**args, block=self.options.guyan_block)
 
     def _side(self, aircraft, sizing: SizingState, label: str):
-        """(geometry, shell layout, state values, the last build's superelement of the
-        right side when ``sizing`` is that build's, else None)."""
+        """(the last build's superelement of the right side of ``label`` when ``sizing``
+        is that build's, else None; the keyword arguments of :func:`.superelement.
+        build_side` / :func:`.superelement.side_tip_solutions` for ``sizing``)."""
         geo, shells, _, v = self._split(aircraft, sizing)
         sh = next((s for s in shells if s.label == label), None)
         if sh is None:
@@ -391,28 +386,29 @@ class ShellWingboxModel(StructuralModel):
         hit = self.superelements.get((label, "r"))
         same = (hit is not None and self._built is not None and self._built[0] is aircraft
                 and self._built[1] == v.tobytes())
-        return geo, sh, v, hit if same else None
+        o = self.options
+        t_q = np.where(sh.quad_var >= 0, v[np.maximum(sh.quad_var, 0)], o.rib_thickness)
+        args = dict(mesh=sh.mesh, lra_xyz=geo.surfaces[sh.surface].nodes, t_quad=t_q,
+                    a_beam=v[sh.beam_var], mat=sh.materials,
+                    root_connection=o.root_connection,
+                    pylons=side_pylons(geo, sh.surface)[0],
+                    pylon_connection=o.pylon_connection, retained=o.retained,
+                    bending=o.shell_bending)
+        return (hit if same else None), args
 
     def side_tip_solutions(self, aircraft, sizing: SizingState, label: str = "wing"
                            ) -> np.ndarray:
         """(n_g, 6) displacements of the right side of ``label`` under unit loads at its
         tip LRA node, root held (:func:`.superelement.side_tip_solutions`): the last
         build's superelement when the sizing is that build's, else one direct solve."""
-        geo, sh, v, hit = self._side(aircraft, sizing, label)
+        hit, args = self._side(aircraft, sizing, label)
         if hit is not None:
             from loadsfw.fe.solve import static
             K = len(hit.lra_xyz)
             P = np.zeros((hit.K_red.shape[0], 6))   # station nodes first, then others
             P[6 * (K - 1):6 * K] = np.eye(6)
             return hit.full_displacements(static(hit.K_red, P, spc=np.arange(6)))
-        o = self.options
-        t_q = np.where(sh.quad_var >= 0, v[np.maximum(sh.quad_var, 0)], o.rib_thickness)
-        return side_tip_solutions(sh.mesh, geo.surfaces[sh.surface].nodes, t_q,
-                                  v[sh.beam_var], sh.materials,
-                                  root_connection=o.root_connection,
-                                  pylons=side_pylons(geo, sh.surface)[0],
-                                  pylon_connection=o.pylon_connection, retained=o.retained,
-                                  bending=o.shell_bending)
+        return side_tip_solutions(**args)
 
     def sizing_problem(self, task, options):
         """The sizing problem of the shell regions on the full model (element stresses
